@@ -1,0 +1,1 @@
+# C API: see issue 5.

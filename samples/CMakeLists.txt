@@ -1,0 +1,1 @@
+# Samples: see issue 6.

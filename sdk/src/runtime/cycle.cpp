@@ -1,0 +1,46 @@
+#include "gait/runtime/cycle.h"
+
+#include <cmath>
+#include <string>
+
+namespace gait {
+
+const char* foot_phase_name(FootPhase phase) {
+  switch (phase) {
+    case FootPhase::kFlying: return "Flying";
+    case FootPhase::kLanding: return "Landing";
+    case FootPhase::kSupporting: return "Supporting";
+    case FootPhase::kDeparting: return "Departing";
+  }
+  return "Unknown";
+}
+
+float Cycle::cycle_length() const {
+  if (root.size() < 2) return 0.0f;
+  const RootFrame& a = root.front();
+  const RootFrame& b = root.back();
+  return std::hypot(b.x - a.x, b.z - a.z);
+}
+
+Status Cycle::validate() const {
+  GAIT_RETURN_IF_ERROR(skeleton.validate());
+  GAIT_RETURN_IF_ERROR(legs.validate(skeleton));
+  if (!(fps > 0.0f) || !std::isfinite(fps))
+    return {StatusCode::kInvalidArgument, "cycle fps must be positive"};
+  if (frame_count < 4)
+    return {StatusCode::kInvalidArgument,
+            "cycle needs at least 4 frames, has " + std::to_string(frame_count)};
+  if (locals.size() != static_cast<size_t>(frame_count) * joint_count())
+    return {StatusCode::kInvalidArgument, "cycle locals size mismatch"};
+  if (root.size() != static_cast<size_t>(frame_count) + 1)
+    return {StatusCode::kInvalidArgument, "cycle needs N + 1 root frames"};
+  for (const auto& p : phases)
+    if (p.size() != static_cast<size_t>(frame_count))
+      return {StatusCode::kInvalidArgument, "cycle needs N phases per foot"};
+  for (const RootFrame& r : root)
+    if (!std::isfinite(r.x) || !std::isfinite(r.z) || !std::isfinite(r.yaw))
+      return {StatusCode::kInvalidArgument, "cycle root trajectory is not finite"};
+  return Status::Ok();
+}
+
+}  // namespace gait

@@ -1,0 +1,5 @@
+file(GLOB GAIT_TOOL_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(gait_cli ${GAIT_TOOL_SOURCES})
+set_target_properties(gait_cli PROPERTIES OUTPUT_NAME gait RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(gait_cli PRIVATE gait_offline CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(gait_cli PRIVATE ${GAIT_WARNINGS})

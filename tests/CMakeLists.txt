@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+add_library(gait_test_support INTERFACE)
+target_include_directories(gait_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gait_test_support INTERFACE
+  GAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAIT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  GAIT_CLI_PATH="$<TARGET_FILE:gait_cli>")
+
+file(GLOB GAIT_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(gait_unit_tests ${GAIT_UNIT_TESTS})
+target_link_libraries(gait_unit_tests PRIVATE gait_offline gait_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+gtest_discover_tests(gait_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+file(GLOB GAIT_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
+if(GAIT_INTEGRATION_TESTS)
+  add_executable(gait_integration_tests ${GAIT_INTEGRATION_TESTS})
+  target_link_libraries(gait_integration_tests PRIVATE gait_offline gait_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_dependencies(gait_integration_tests gait_cli)
+  gtest_discover_tests(gait_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+endif()
+
+if(GAIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
