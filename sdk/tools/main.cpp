@@ -1,13 +1,15 @@
 // The `gait` command-line program.
 #include <CLI/CLI.hpp>
 
-#include <iostream>
+#include "commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"gait: one walk cycle, steered anywhere with its feet planted"};
   app.require_subcommand(1);
-  auto* demo = app.add_subcommand("demo", "analyze the built-in walker");
-  demo->callback([] { std::cout << "demo\n"; });
+  int exit_code = 0;
+  gait::cli::add_analyze(app, &exit_code);
+  gait::cli::add_export(app, &exit_code);
+  gait::cli::add_demo(app, &exit_code);
   CLI11_PARSE(app, argc, argv);
-  return 0;
+  return exit_code;
 }

@@ -1,0 +1,45 @@
+// Bake (DESIGN.md step 7): sample the parameter box, judge every sample
+// with evaluate_quality(), refine near the valid boundary, and return the
+// immutable MotionAsset the run time uses.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "gait/core/status.h"
+#include "gait/runtime/cycle.h"
+#include "gait/runtime/motion_asset.h"
+
+namespace gait {
+
+struct BakeOptions {
+  ParamBox box;              // grid and refinement levels
+  QualitySettings settings;  // thresholds (stored in the asset)
+  int threads = 0;           // 0 = every hardware thread
+  // Called from the baking threads' coordinator (never concurrently) with
+  // the samples done so far and the current total; optional.
+  std::function<void(int done, int total)> progress;
+};
+
+struct BakeStats {
+  int samples = 0;   // grid + refinement
+  int grid_samples = 0;
+  int refined_samples = 0;
+  int valid = 0;
+  int discarded[kDiscardReasonCount] = {};  // index = DiscardReason (0 unused)
+  double seconds = 0.0;
+  int threads = 0;
+};
+
+struct BakeResult {
+  std::shared_ptr<const MotionAsset> asset;
+  BakeStats stats;
+};
+
+Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& options = {});
+
+// A progress bar for a terminal: "[#####.....]  45%  33345/74100" on stderr,
+// redrawn in place; prints nothing when stderr is not a terminal.
+std::function<void(int, int)> terminal_progress_bar(const char* label);
+
+}  // namespace gait

@@ -1,0 +1,51 @@
+// The built-in procedural humanoid walker: the SDK's default input when the
+// user gives no file. One self-concatenating walk cycle built from clinical
+// gait data (Winter; Perry), with root motion derived from the leg kinematics
+// so the stance foot stays planted, and a simple skinnable capsule body.
+#pragma once
+
+#include "gait/core/status.h"
+#include "gait/offline/character.h"
+
+namespace gait {
+
+struct WalkerOptions {
+  int frames = 37;            // one cycle, like the paper's clip; [8, 1000]
+  float fps = 30.0f;          // 37 frames at 30 fps = 1.23 s, a slow walk
+                              // (~98 steps/min); (0, 1000]
+  float height = 1.75f;       // standing height (m); [0.5, 2.5]. Every length
+                              // and the speed scale with it, angles do not.
+  float stride_scale = 1.0f;  // scales the step length (tests only); [0.5, 1.5].
+                              // Scales the hip flexion/extension swing about
+                              // its mid-range; the root motion is still derived
+                              // from the kinematics, so the feet stay planted
+                              // and the stride changes roughly in proportion.
+
+  // Each field within its documented range; the message names the field, the
+  // range and the value found.
+  Status validate() const;
+};
+
+// A plausible human walk cycle: a Character with
+// - skeleton: 21 joints with Mixamo/CMU names (Hips root; Spine, Spine1, Neck,
+//   Head; Left/Right Shoulder, Arm, ForeArm, Hand; Left/Right UpLeg, Leg, Foot,
+//   ToeBase), so detect_leg_map() finds it. Rest pose: standing straight, arms
+//   hanging down, every rest rotation the identity, Y up, facing +Z, the left
+//   leg on the +X side. Proportions of a 1.75 m human: thigh 0.45 m, shin
+//   0.43 m, ankle 0.08 m above the sole, the toe joint 0.14 m ahead of the
+//   ankle and 0.025 m above the sole, heel 0.06 m behind the ankle.
+// - clip "walk": `frames` frames at `fps`, one cycle with no duplicated last
+//   frame (frame `frames` would be frame 0 moved by one stride along +Z).
+//   Frame 0 is the left heel strike. Hips carry the world motion (Y up,
+//   walking along +Z, the feet on y = 0).
+// - mesh: one capsule per bone, each vertex bound to its bone (limbs blend with
+//   the parent bone near the proximal joint), mid-grey, ~11k triangles.
+// name "builtin_walker", source "<builtin>", clip_name "walk". Deterministic.
+// Invalid option fields (see WalkerOptions::validate) are replaced by their
+// defaults; use try_make_builtin_walker() to get the error instead.
+Character make_builtin_walker(const WalkerOptions& options = {});
+
+// Same, but returns options.validate()'s error for invalid options.
+Result<Character> try_make_builtin_walker(const WalkerOptions& options);
+
+}  // namespace gait

@@ -1,0 +1,86 @@
+// Foot repair per phase (DESIGN.md step 5), shared by the quality bake and
+// the run-time controller so both judge and play the same motion:
+// Flying = the deformed FK foot; Landing = blend from FK to the lock;
+// Supporting = the lock, fixed in world space; Departing = blend from the
+// lock back to FK. Then two-bone IK puts the ankle on the goal with the foot's
+// orientation kept. Allocation-free.
+#pragma once
+
+#include "gait/core/math.h"
+#include "gait/core/status.h"
+#include "gait/runtime/cycle.h"
+
+namespace gait {
+
+class MotionAsset;
+
+// World (or model) transforms of one leg at one instant.
+struct LegPose {
+  Transform upper;  // hip joint of the leg
+  Transform lower;  // knee
+  Transform foot;   // ankle
+  Vec3 tip{0.0f};   // toe or foot tip position (for the foot capsule)
+};
+
+struct FootTarget {
+  Vec3 position{0.0f};
+  Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+};
+
+// Where foot `s` is in its phase at cycle phase u (frames, any real value):
+// the phase, and the progress through it in [0, 1).
+struct PhaseState {
+  FootPhase phase = FootPhase::kFlying;
+  float progress = 0.0f;
+  float frames_to_support = 0.0f;  // Landing: frames until Supporting starts
+};
+PhaseState phase_state(const MotionAsset& asset, Side s, float u);
+
+// A planted foot: where the ankle is locked in the world, with the foot's
+// root-space rotation at the moment of locking (to replay the heel rise).
+struct FootLock {
+  Vec3 position{0.0f};
+  Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};         // world
+  Quat source_rotation{1.0f, 0.0f, 0.0f, 0.0f};  // root space, at lock time
+};
+
+// The goal of the ankle for a phase. `fk` is the deformed FK foot and
+// `fk_source_rotation` its root-space rotation now; `lock` is the planted foot
+// (the predicted one during Landing); `tip_local` is the toe in the foot's
+// frame. Landing blends FK into the lock. Departing pivots the foot about its
+// locked toe as the heel rises (the foot's own rotation since the lock is
+// replayed on the locked one), then blends back into FK by toe-off. Blends
+// use smoothstep, so the goal is continuous in position and velocity.
+FootTarget foot_target(const PhaseState& phase, const FootTarget& fk,
+                       const Quat& fk_source_rotation, const FootLock& lock,
+                       const Vec3& tip_local);
+
+// How far (m) the hip must come down (along -Y) so that `goal` lies within
+// `reach` of it; 0 when it already does. When no drop can bring it in reach
+// (the goal is too far away horizontally) the drop that brings it closest.
+float pelvis_drop_needed(const Vec3& hip, const Vec3& goal, float reach);
+
+// The distance from the hip at which solve_leg() starts to soften: the leg's
+// soft-IK start, but never below the FK leg's own extension.
+float soft_reach(const LegPose& fk, float soft_start);
+
+struct LegSolve {
+  Quat upper_rotation;  // new world rotations
+  Quat lower_rotation;
+  Quat foot_rotation;   // = the goal's rotation
+  Vec3 knee{0.0f};
+  Vec3 ankle{0.0f};     // where the ankle ended (goal minus residual)
+  Vec3 tip{0.0f};
+  float residual = 0.0f;  // |ankle - goal| (m): soft IK or out of reach
+  bool reached = true;
+};
+
+// Two-bone IK of one leg toward `goal`. Soft IK starts at
+// max(soft_start * reach, the FK leg's own extension), so a goal the animation
+// itself reaches is met exactly. `forward` (unit, ground plane) is the knee
+// direction used when the FK knee is straight. `fk_tip_local` is the tip in
+// the FK foot's frame.
+Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
+                 const Vec3& forward, LegSolve* out);
+
+}  // namespace gait

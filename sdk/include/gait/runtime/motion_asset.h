@@ -1,0 +1,111 @@
+// MotionAsset: the immutable, shareable result of a bake — one analysed
+// cycle, the quality settings, and the quality samples of the parameter
+// space. Any number of controllers on any number of threads share one asset
+// (through std::shared_ptr<const MotionAsset>); nothing in it changes after
+// creation.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "gait/core/status.h"
+#include "gait/runtime/cycle.h"
+#include "gait/runtime/quality.h"
+
+namespace gait {
+
+// One axis of the sampled parameter box.
+struct ParamAxis {
+  float min = 0.0f;
+  float max = 0.0f;
+  int count = 1;  // grid points (>= 1); a single point samples `min`
+  float value(int i) const {
+    return count <= 1 ? min : min + (max - min) * static_cast<float>(i) / (count - 1);
+  }
+};
+
+// The parameter box of a bake: (turn, stride, facing, cadence).
+struct ParamBox {
+  ParamAxis turn{-kPi, kPi, 25};
+  ParamAxis stride{0.0f, 2.5f, 26};
+  ParamAxis facing{-kPi, kPi, 19};
+  ParamAxis cadence{0.6f, 1.6f, 6};
+  int refine_levels = 1;  // bisection passes near the valid boundary (0 = off)
+
+  int grid_count() const {
+    return turn.count * stride.count * facing.count * cadence.count;
+  }
+  // Samples [0, grid_count()) of an asset are the grid in this order
+  // (cadence fastest); refinement samples, off the grid, follow them.
+  int grid_index(int it, int is, int ifc, int ic) const {
+    return ((it * stride.count + is) * facing.count + ifc) * cadence.count + ic;
+  }
+};
+
+// Per leg, what the runtime needs every tick (derived from the cycle).
+struct LegGeometry {
+  float upper_length = 0.0f;  // hip to knee (m)
+  float lower_length = 0.0f;  // knee to ankle (m)
+  float thigh_radius = 0.0f;  // capsule radii actually used (m)
+  float shin_radius = 0.0f;
+  float foot_radius = 0.0f;
+  int tip = kNoJoint;         // toe joint or the foot's tip, for the foot capsule
+};
+
+// Per foot, where its phases are (frames; circular).
+struct FootTimeline {
+  int stance_start = 0;      // first Landing frame
+  int support_start = 0;     // first Supporting frame
+  int depart_start = 0;      // first Departing frame
+  int flight_start = 0;      // first Flying frame
+};
+
+class MotionAsset {
+ public:
+  // Validates the cycle and samples and derives the per-frame model-space
+  // poses and the leg geometry.
+  static Result<std::shared_ptr<const MotionAsset>> create(
+      Cycle cycle, QualitySettings settings, ParamBox box,
+      std::vector<QualitySample> samples);
+
+  const Cycle& cycle() const { return cycle_; }
+  const QualitySettings& settings() const { return settings_; }
+  const ParamBox& box() const { return box_; }
+  std::span<const QualitySample> samples() const { return samples_; }
+  // Root-space model transforms of frame i (joint_count of them).
+  std::span<const Transform> model(int frame) const {
+    return {model_.data() + static_cast<size_t>(frame) * cycle_.joint_count(),
+            static_cast<size_t>(cycle_.joint_count())};
+  }
+  const LegGeometry& leg(Side s) const { return legs_[static_cast<int>(s)]; }
+  const FootTimeline& timeline(Side s) const { return timelines_[static_cast<int>(s)]; }
+  // Joints below each upper leg (inclusive), in topological order: what IK
+  // changes and FK must refresh.
+  std::span<const int> leg_chain(Side s) const { return leg_chains_[static_cast<int>(s)]; }
+  int valid_sample_count() const { return valid_count_; }
+  // The source cycle's largest per-frame turn (rad) of each leg segment
+  // (0 thigh, 1 shin, 2 foot) in the root frame: the continuity reference.
+  float source_segment_turn(Side s, int segment) const {
+    return source_turn_[static_cast<int>(s)][segment];
+  }
+
+  // Exposed for the bake, which needs the geometry before any sample exists.
+  static Result<std::shared_ptr<const MotionAsset>> prepare(Cycle cycle,
+                                                            QualitySettings settings);
+
+ private:
+  MotionAsset() = default;
+  Cycle cycle_;
+  QualitySettings settings_;
+  ParamBox box_;
+  std::vector<QualitySample> samples_;
+  std::vector<Transform> model_;
+  LegGeometry legs_[kSideCount];
+  FootTimeline timelines_[kSideCount];
+  std::vector<int> leg_chains_[kSideCount];
+  int valid_count_ = 0;
+  float source_turn_[kSideCount][3] = {};
+};
+
+}  // namespace gait

@@ -1,0 +1,166 @@
+#include "gait/offline/bake.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "gait/runtime/quality.h"
+
+namespace gait {
+namespace {
+
+// Evaluates params[i] into out[i] on `threads` threads; reports progress from
+// the calling thread.
+void evaluate_all(const MotionAsset& prepared, const std::vector<DeformParams>& params,
+                  std::vector<QualitySample>* out, int threads, int done_before, int total,
+                  const std::function<void(int, int)>& progress) {
+  out->resize(params.size());
+  std::atomic<size_t> next{0};
+  std::atomic<size_t> done{0};
+  constexpr size_t kChunk = 64;
+  auto work = [&] {
+    for (;;) {
+      const size_t begin = next.fetch_add(kChunk);
+      if (begin >= params.size()) return;
+      const size_t end = std::min(params.size(), begin + kChunk);
+      for (size_t i = begin; i < end; ++i) (*out)[i] = evaluate_quality(prepared, params[i]);
+      done.fetch_add(end - begin);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  if (!progress) {
+    work();
+  } else {
+    // The caller's thread works too, reporting between chunks.
+    std::thread reporter_free_worker(work);
+    while (done.load() < params.size()) {
+      progress(done_before + static_cast<int>(done.load()), total);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    reporter_free_worker.join();
+    progress(done_before + static_cast<int>(params.size()), total);
+  }
+  for (auto& t : pool) t.join();
+}
+
+bool same_validity(const QualitySample& a, const QualitySample& b) {
+  return a.valid() == b.valid();
+}
+
+}  // namespace
+
+Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  // Validate the box by creating an empty asset with it.
+  Result<std::shared_ptr<const MotionAsset>> check =
+      MotionAsset::create(cycle, o.settings, o.box, {});
+  if (!check.ok()) return check.status();
+  Result<std::shared_ptr<const MotionAsset>> prepared = MotionAsset::prepare(cycle, o.settings);
+  if (!prepared.ok()) return prepared.status();
+  const MotionAsset& rig = **prepared;
+  const ParamBox& box = o.box;
+  if (static_cast<long long>(box.turn.count) * box.stride.count * box.facing.count *
+          box.cadence.count > 20'000'000)
+    return Status{StatusCode::kOutOfRange, "the parameter grid has over 20 million samples"};
+  const int threads =
+      o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  // 1. The grid, cadence fastest (ParamBox::grid_index).
+  std::vector<DeformParams> params;
+  params.reserve(box.grid_count());
+  for (int it = 0; it < box.turn.count; ++it)
+    for (int is = 0; is < box.stride.count; ++is)
+      for (int ifc = 0; ifc < box.facing.count; ++ifc)
+        for (int ic = 0; ic < box.cadence.count; ++ic)
+          params.push_back({box.turn.value(it), box.stride.value(is), box.facing.value(ifc),
+                            box.cadence.value(ic)});
+  const int grid = static_cast<int>(params.size());
+  std::vector<QualitySample> samples;
+  evaluate_all(rig, params, &samples, threads, 0, grid, o.progress);
+
+  // 2. Refinement: bisect between grid neighbours (along turn, stride and
+  // facing) whose validity differs, `refine_levels` times, keeping the half
+  // that still straddles the boundary.
+  struct Edge {
+    DeformParams valid_side, invalid_side;
+  };
+  std::vector<Edge> edges;
+  if (box.refine_levels > 0) {
+    const int counts[3] = {box.turn.count, box.stride.count, box.facing.count};
+    for (int it = 0; it < box.turn.count; ++it)
+      for (int is = 0; is < box.stride.count; ++is)
+        for (int ifc = 0; ifc < box.facing.count; ++ifc)
+          for (int ic = 0; ic < box.cadence.count; ++ic) {
+            const int idx[3] = {it, is, ifc};
+            for (int axis = 0; axis < 3; ++axis) {
+              if (idx[axis] + 1 >= counts[axis]) continue;
+              int nb[3] = {it, is, ifc};
+              ++nb[axis];
+              const QualitySample& a = samples[box.grid_index(it, is, ifc, ic)];
+              const QualitySample& b = samples[box.grid_index(nb[0], nb[1], nb[2], ic)];
+              if (same_validity(a, b)) continue;
+              edges.push_back(a.valid() ? Edge{a.params, b.params} : Edge{b.params, a.params});
+            }
+          }
+  }
+  auto mid = [](const DeformParams& a, const DeformParams& b) {
+    return DeformParams{0.5f * (a.turn + b.turn), 0.5f * (a.stride + b.stride),
+                        0.5f * (a.facing + b.facing), 0.5f * (a.cadence + b.cadence)};
+  };
+  int refined = 0;
+  for (int level = 0; level < box.refine_levels && !edges.empty(); ++level) {
+    std::vector<DeformParams> mids;
+    mids.reserve(edges.size());
+    for (const Edge& e : edges) mids.push_back(mid(e.valid_side, e.invalid_side));
+    std::vector<QualitySample> out;
+    const int total = static_cast<int>(samples.size() + mids.size());
+    evaluate_all(rig, mids, &out, threads, static_cast<int>(samples.size()), total, o.progress);
+    for (size_t i = 0; i < edges.size(); ++i) {
+      if (out[i].valid()) edges[i].valid_side = mids[i];
+      else edges[i].invalid_side = mids[i];
+    }
+    samples.insert(samples.end(), out.begin(), out.end());
+    refined += static_cast<int>(out.size());
+  }
+
+  BakeResult result;
+  BakeStats& st = result.stats;
+  st.samples = static_cast<int>(samples.size());
+  st.grid_samples = grid;
+  st.refined_samples = refined;
+  st.threads = threads;
+  for (const QualitySample& q : samples) {
+    if (q.valid()) ++st.valid;
+    else ++st.discarded[static_cast<int>(q.reason)];
+  }
+  Result<std::shared_ptr<const MotionAsset>> asset =
+      MotionAsset::create(cycle, o.settings, box, std::move(samples));
+  if (!asset.ok()) return asset.status();
+  result.asset = *asset;
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::function<void(int, int)> terminal_progress_bar(const char* label) {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [label](int done, int total) {
+    constexpr int kWidth = 40;
+    const int filled = total > 0 ? static_cast<int>(static_cast<long long>(done) * kWidth / total) : 0;
+    char bar[kWidth + 1];
+    for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
+    bar[kWidth] = 0;
+    std::fprintf(stderr, "\r%s [%s] %3d%%  %d/%d", label, bar,
+                 total > 0 ? static_cast<int>(100LL * done / total) : 100, done, total);
+    if (done >= total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace gait

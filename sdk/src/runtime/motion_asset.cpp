@@ -1,0 +1,173 @@
+#include "gait/runtime/motion_asset.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "gait/core/fk.h"
+#include "gait/runtime/capsule.h"
+
+namespace gait {
+namespace {
+
+Status validate_settings(const QualitySettings& s) {
+  const float v[] = {s.max_ik_error, s.max_planted_drift, s.soft_ik_start,
+                     s.max_joint_jump, s.thigh_radius, s.shin_radius,
+                     s.foot_radius, s.collision_tolerance, s.max_pelvis_drop};
+  for (float x : v)
+    if (!std::isfinite(x) || x < 0.0f)
+      return {StatusCode::kInvalidArgument,
+              "quality settings must be finite and non-negative"};
+  if (s.soft_ik_start <= 0.5f || s.soft_ik_start > 1.0f)
+    return {StatusCode::kOutOfRange, "soft_ik_start must be in (0.5, 1]"};
+  return Status::Ok();
+}
+
+Status validate_axis(const ParamAxis& a, const char* name) {
+  if (!std::isfinite(a.min) || !std::isfinite(a.max) || a.max < a.min || a.count < 1 ||
+      a.count > 100000)
+    return {StatusCode::kInvalidArgument,
+            std::string("parameter axis '") + name +
+                "' needs finite min <= max and 1..100000 points"};
+  return Status::Ok();
+}
+
+// Start frame of the first frame with phase `ph` whose previous frame has a
+// different phase (circular); the cycle analysis makes each phase one run.
+int phase_start(const std::vector<FootPhase>& phases, FootPhase ph) {
+  const int n = static_cast<int>(phases.size());
+  for (int i = 0; i < n; ++i)
+    if (phases[i] == ph && phases[(i + n - 1) % n] != ph) return i;
+  return 0;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
+                                                                QualitySettings settings) {
+  GAIT_RETURN_IF_ERROR(cycle.validate());
+  GAIT_RETURN_IF_ERROR(validate_settings(settings));
+  std::shared_ptr<MotionAsset> a(new MotionAsset());
+  a->cycle_ = std::move(cycle);
+  a->settings_ = settings;
+  const Cycle& c = a->cycle_;
+  const int n = c.frame_count, j = c.joint_count();
+  a->model_.resize(static_cast<size_t>(n) * j);
+  for (int f = 0; f < n; ++f)
+    local_to_model_unchecked(c.skeleton.parents, c.frame(f),
+                             std::span(a->model_.data() + static_cast<size_t>(f) * j, j));
+  for (int s = 0; s < kSideCount; ++s) {
+    const LegJoints& l = c.legs.legs[s];
+    LegGeometry& g = a->legs_[s];
+    // Bone lengths from the animation (frame 0), which is what IK bends.
+    const auto m0 = a->model(0);
+    g.upper_length = glm::length(m0[l.lower].translation - m0[l.upper].translation);
+    g.lower_length = glm::length(m0[l.foot].translation - m0[l.lower].translation);
+    if (!(g.upper_length > 1e-4f) || !(g.lower_length > 1e-4f))
+      return Status{StatusCode::kInvalidArgument, "leg bones have zero length"};
+    g.tip = l.toe;
+    if (g.tip == kNoJoint)
+      for (int k = l.foot + 1; k < j; ++k)
+        if (c.skeleton.parents[k] == l.foot) {
+          g.tip = k;
+          break;
+        }
+    const float leg = g.upper_length + g.lower_length;
+    g.thigh_radius = settings.thigh_radius * leg;
+    g.shin_radius = settings.shin_radius * leg;
+    g.foot_radius = settings.foot_radius * leg;
+    FootTimeline& t = a->timelines_[s];
+    t.stance_start = phase_start(c.phases[s], FootPhase::kLanding);
+    t.support_start = phase_start(c.phases[s], FootPhase::kSupporting);
+    t.depart_start = phase_start(c.phases[s], FootPhase::kDeparting);
+    t.flight_start = phase_start(c.phases[s], FootPhase::kFlying);
+    for (int k = 0; k < j; ++k)
+      if (c.skeleton.is_descendant(k, l.upper)) a->leg_chains_[s].push_back(k);
+  }
+  // The continuity reference: the source's own largest per-frame turn of
+  // each leg segment, in the root frame.
+  auto segment_points = [&](int f, int s, Vec3 pts[4]) {
+    const auto m = a->model(f);
+    const LegJoints& l = c.legs.legs[s];
+    pts[0] = m[l.upper].translation;
+    pts[1] = m[l.lower].translation;
+    pts[2] = m[l.foot].translation;
+    pts[3] = a->legs_[s].tip != kNoJoint ? m[a->legs_[s].tip].translation
+                                         : pts[2] + Vec3(0.0f, 0.0f, 0.01f);
+  };
+  for (int s = 0; s < kSideCount; ++s)
+    for (int f = 0; f < n; ++f) {
+      Vec3 p0[4], p1[4];
+      segment_points(f, s, p0);
+      segment_points((f + 1) % n, s, p1);
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 d0 = glm::normalize(p0[k + 1] - p0[k]);
+        const Vec3 d1 = glm::normalize(p1[k + 1] - p1[k]);
+        const float turn = std::acos(std::clamp(glm::dot(d0, d1), -1.0f, 1.0f));
+        a->source_turn_[s][k] = std::max(a->source_turn_[s][k], turn);
+      }
+    }
+  // Capsule radii: shrink them (all by one factor) if the source cycle's own
+  // legs would touch, keeping 2 mm of clearance, so the reference motion is
+  // collision-free by definition.
+  constexpr float kClearance = 0.002f;
+  float k_scale = 1.0f;
+  for (int f = 0; f < n; ++f) {
+    Vec3 pl[4], pr[4];
+    segment_points(f, 0, pl);
+    segment_points(f, 1, pr);
+    const LegGeometry& gl = a->legs_[0];
+    const LegGeometry& gr = a->legs_[1];
+    const float rl[3] = {gl.thigh_radius, gl.shin_radius, gl.foot_radius};
+    const float rr[3] = {gr.thigh_radius, gr.shin_radius, gr.foot_radius};
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y) {
+        const float dist = std::sqrt(
+            closest_points_on_segments(pl[x], pl[x + 1], pr[y], pr[y + 1]).distance_squared);
+        const float r = rl[x] + rr[y];
+        if (r > 0.0f) k_scale = std::min(k_scale, (dist - kClearance) / r);
+      }
+  }
+  k_scale = std::clamp(k_scale, 0.1f, 1.0f);
+  for (LegGeometry& g : a->legs_) {
+    g.thigh_radius *= k_scale;
+    g.shin_radius *= k_scale;
+    g.foot_radius *= k_scale;
+  }
+  return std::shared_ptr<const MotionAsset>(std::move(a));
+}
+
+Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
+    Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples) {
+  GAIT_RETURN_IF_ERROR(validate_axis(box.turn, "turn"));
+  GAIT_RETURN_IF_ERROR(validate_axis(box.stride, "stride"));
+  GAIT_RETURN_IF_ERROR(validate_axis(box.facing, "facing"));
+  GAIT_RETURN_IF_ERROR(validate_axis(box.cadence, "cadence"));
+  if (box.refine_levels < 0 || box.refine_levels > 8)
+    return Status{StatusCode::kInvalidArgument, "refine_levels must be 0..8"};
+  int valid = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const QualitySample& q = samples[i];
+    const float v[] = {q.outcome.speed_along, q.outcome.speed_across, q.outcome.turn_rate,
+                       q.outcome.facing_offset, q.quality, q.ik_error};
+    bool finite = q.params.is_finite();
+    for (float x : v) finite = finite && std::isfinite(x);
+    if (!finite || q.quality < 0.0f || q.quality > 1.0f ||
+        static_cast<int>(q.reason) >= kDiscardReasonCount)
+      return Status{StatusCode::kInvalidArgument,
+                    "quality sample " + std::to_string(i) +
+                        " has non-finite values, a quality outside [0, 1] or an unknown reason"};
+    valid += q.valid();
+  }
+  Result<std::shared_ptr<const MotionAsset>> prepared =
+      prepare(std::move(cycle), settings);
+  if (!prepared.ok()) return prepared.status();
+  // prepare() made a fresh object that nobody else holds yet.
+  auto* a = const_cast<MotionAsset*>(prepared->get());
+  a->box_ = box;
+  a->samples_ = std::move(samples);
+  a->valid_count_ = valid;
+  return prepared;
+}
+
+}  // namespace gait

@@ -1,0 +1,56 @@
+#include "cli_common.h"
+
+#include <iostream>
+
+namespace gait::cli {
+
+void SourceOptions::add_to(CLI::App* app) {
+  app->add_option("file", file, "glTF 2.0 (.gltf/.glb) or BVH (.bvh) walk clip");
+  app->add_flag("--builtin", builtin, "use the built-in procedural walker (the default without a file)");
+  app->add_option("--clip", clip, "glTF animation name (default: Walking/Walk or the first)");
+  app->add_option("--clip-index", clip_index, "glTF animation index");
+  app->add_option("--legs", legs,
+                  "leg joints: hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]");
+  app->add_option("--scale", scale, "BVH metres per file unit (default: detect from the leg length)");
+  app->add_option("--up", up, "BVH up axis: auto, y or z")->check(CLI::IsMember({"auto", "y", "z"}));
+}
+
+Result<LoadedSource> load_source(const SourceOptions& o) {
+  LoadedSource out;
+  if (o.use_builtin()) {
+    if (!o.file.empty())
+      return Status{StatusCode::kInvalidArgument, "give a file or --builtin, not both"};
+    out.character = builtin_character();
+  } else {
+    ImportOptions io;
+    io.gltf.clip_name = o.clip;
+    io.gltf.clip_index = o.clip_index;
+    io.bvh.scale = o.scale;
+    io.bvh.up = o.up == "y" ? UpAxis::kY : o.up == "z" ? UpAxis::kZ : UpAxis::kAuto;
+    Result<Character> ch = import_character(o.file, io);
+    if (!ch.ok()) return ch.status();
+    out.character = std::move(ch).value();
+  }
+  LegMapNames names;
+  if (!o.legs.empty()) {
+    Result<LegMapNames> parsed = parse_leg_map_names(o.legs);
+    if (!parsed.ok()) return parsed.status();
+    names = *parsed;
+  }
+  Result<LegMap> legs = detect_leg_map(out.character.skeleton, names);
+  if (!legs.ok())
+    return Status{legs.status().code(), out.character.source + ": " + legs.status().message()};
+  Result<CycleAnalysis> analysis = analyze_cycle(out.character, *legs);
+  if (!analysis.ok())
+    return Status{analysis.status().code(),
+                  out.character.source + ": " + analysis.status().message()};
+  out.analysis = std::move(analysis).value();
+  return out;
+}
+
+int fail(const Status& status) {
+  std::cerr << "gait: " << status.to_string() << "\n";
+  return 1;
+}
+
+}  // namespace gait::cli
