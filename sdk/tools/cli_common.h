@@ -9,7 +9,9 @@
 #include "gait/offline/character.h"
 #include "gait/offline/cycle_analysis.h"
 #include "gait/offline/import.h"
+#include "gait/offline/bake.h"
 #include "gait/offline/leg_map_detect.h"
+#include "gait/offline/quality_report.h"
 
 namespace gait::cli {
 
@@ -33,6 +35,30 @@ struct LoadedSource {
   CycleAnalysis analysis;
 };
 Result<LoadedSource> load_source(const SourceOptions& options);
+
+ // The parameter box of `gait bake` and `gait demo` (degrees on the command line).
+struct BakeCliOptions {
+  std::vector<float> turn{-180.0f, 180.0f};
+  std::vector<float> stride{0.0f, 2.5f};
+  std::vector<float> facing{-180.0f, 180.0f};
+  std::vector<float> cadence{0.6f, 1.6f};
+  std::vector<int> grid{25, 26, 19, 6};
+  int refine = 1;
+  int threads = 0;
+  void add_to(CLI::App* app);
+  ParamBox box() const;
+};
+
+struct BakeOutput {
+  BakeResult result;
+  Coverage coverage;
+  std::vector<std::string> maps;
+};
+// Bakes, then writes the asset and the maps when their paths are not empty.
+Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions& options,
+                            const std::string& asset_path, const std::string& maps_dir,
+                            bool progress);
+std::string bake_json(const BakeOutput& bake, int indent = 2);
 
 // Prints "gait: <status>" to stderr and returns the process exit code.
 int fail(const Status& status);

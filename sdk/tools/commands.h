@@ -8,6 +8,7 @@ namespace gait::cli {
 // Each add_* registers a subcommand; its callback stores the exit code.
 void add_analyze(CLI::App& app, int* exit_code);
 void add_export(CLI::App& app, int* exit_code);
+void add_bake(CLI::App& app, int* exit_code);
 void add_demo(CLI::App& app, int* exit_code);
 
 }  // namespace gait::cli

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   gait::cli::add_analyze(app, &exit_code);
   gait::cli::add_export(app, &exit_code);
+  gait::cli::add_bake(app, &exit_code);
   gait::cli::add_demo(app, &exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;

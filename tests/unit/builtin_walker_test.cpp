@@ -1,13 +1,627 @@
+#include "gait/offline/builtin_walker.h"
+
 #include <gtest/gtest.h>
 
-#include "gait/offline/builtin_walker.h"
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gait/core/fk.h"
+#include "gait/offline/leg_map_detect.h"
 
 namespace gait {
 namespace {
 
-TEST(BuiltinWalker, Builds) {
-  const Character c = make_builtin_walker();
+constexpr float kRadToDeg = 180.0f / kPi;
+// A sole vertex this close to y = 0 (m) counts as touching the ground.
+constexpr float kContactHeight = 0.005f;
+
+float deg(float rad) { return rad * kRadToDeg; }
+
+// Sagittal joint angles (deg) read back from local rotations; the walker's
+// rest rotations are the identity, so these are the joint angles.
+float hip_flexion(const Quat& q) {  // thigh forward (+)
+  const Vec3 d = q * Vec3(0, -1, 0);
+  return deg(std::atan2(d.z, -d.y));
+}
+float knee_flexion(const Quat& q) {  // shank backward (+)
+  const Vec3 d = q * Vec3(0, -1, 0);
+  return deg(std::atan2(-d.z, -d.y));
+}
+float ankle_dorsiflexion(const Quat& q) {  // toes up (+)
+  const Vec3 f = q * Vec3(0, 0, 1);
+  return deg(std::atan2(f.y, f.z));
+}
+
+struct Side3 {
+  int up, leg, foot, toe, arm;
+};
+
+// What the tests measure on a walker, frame by frame: world joint transforms
+// (FK; the hips carry the world motion), the lowest sole vertex of each foot
+// (skinned mesh vertices bound to foot and toe), whether the sole is flat, and
+// the sagittal angles.
+struct Measured {
+  Character c;
+  int n = 0;
+  Side3 side[2];
+  std::vector<std::vector<Transform>> world;
+  std::vector<float> lowest[2];
+  std::vector<bool> flat[2];
+  std::vector<float> hip[2], knee[2], ankle[2], shoulder[2];
+
+  explicit Measured(const WalkerOptions& o = {}) : c(make_builtin_walker(o)) {
+    const Skeleton& s = c.skeleton;
+    n = c.clip.frame_count;
+    const char* prefix[2] = {"Left", "Right"};
+    for (int k = 0; k < 2; ++k) {
+      const std::string p = prefix[k];
+      side[k] = {s.find(p + "UpLeg"), s.find(p + "Leg"), s.find(p + "Foot"),
+                 s.find(p + "ToeBase"), s.find(p + "Arm")};
+    }
+    const SkinnedMesh& m = *c.mesh;
+    std::vector<Transform> rest_model(s.joint_count());
+    local_to_model_unchecked(s.parents, s.rest, rest_model);
+    for (int i = 0; i < n; ++i) {
+      const auto local = c.clip.frame(i);
+      std::vector<Transform> w(s.joint_count());
+      local_to_model_unchecked(s.parents, local, w);
+      for (int k = 0; k < 2; ++k) {
+        float low = std::numeric_limits<float>::max();
+        float heel = low, front = low;
+        for (size_t v = 0; v < m.positions.size(); ++v) {
+          const int j = m.joints[v][0];
+          if (j != side[k].foot && j != side[k].toe) continue;
+          const Vec3 bone_local = Vec3(m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
+          const float y = transform_point(w[j], bone_local).y;
+          low = std::min(low, y);
+          // Behind or ahead of the ankle, in the rest pose.
+          if (m.positions[v].z < rest_model[side[k].foot].translation.z)
+            heel = std::min(heel, y);
+          else
+            front = std::min(front, y);
+        }
+        lowest[k].push_back(low);
+        flat[k].push_back(heel < kContactHeight && front < kContactHeight);
+        hip[k].push_back(hip_flexion(local[side[k].up].rotation));
+        knee[k].push_back(knee_flexion(local[side[k].leg].rotation));
+        ankle[k].push_back(ankle_dorsiflexion(local[side[k].foot].rotation));
+        shoulder[k].push_back(hip_flexion(local[side[k].arm].rotation));
+      }
+      world.push_back(std::move(w));
+    }
+  }
+
+  bool contact(int k, int i) const { return lowest[k][((i % n) + n) % n] < kContactHeight; }
+
+  // First frame of contact of foot k (contact now, none the frame before).
+  int strike(int k) const {
+    for (int i = 0; i < n; ++i)
+      if (contact(k, i) && !contact(k, i - 1)) return i;
+    return -1;
+  }
+
+  // Fraction of the cycle foot k is in contact; the height is linear between
+  // frames, so the threshold crossings are found between frames.
+  double contact_fraction(int k) const {
+    double in = 0.0;
+    for (int i = 0; i < n; ++i) in += contact_part(k, i);
+    return in / n;
+  }
+  double contact_part(int k, int i) const {
+    const float a = lowest[k][i], b = lowest[k][(i + 1) % n];
+    if (a < kContactHeight && b < kContactHeight) return 1.0;
+    if (a >= kContactHeight && b >= kContactHeight) return 0.0;
+    const double f = (kContactHeight - a) / (b - a);
+    return a < kContactHeight ? f : 1.0 - f;
+  }
+  double double_support() const {
+    double both = 0.0;
+    const int sub = 200;
+    for (int i = 0; i < n; ++i)
+      for (int s = 0; s < sub; ++s) {
+        const float f = (s + 0.5f) / sub;
+        const float l = lowest[0][i] + (lowest[0][(i + 1) % n] - lowest[0][i]) * f;
+        const float r = lowest[1][i] + (lowest[1][(i + 1) % n] - lowest[1][i]) * f;
+        if (l < kContactHeight && r < kContactHeight) both += 1.0 / sub;
+      }
+    return both / n;
+  }
+
+  // Hips position of the would-be frame n, extrapolated quadratically from
+  // the last three frames (exact for constant acceleration).
+  Vec3 hips(int i) const { return c.clip.frame(i)[0].translation; }
+  Vec3 hips_after_cycle() const {
+    return 3.0f * hips(n - 1) - 3.0f * hips(n - 2) + hips(n - 3);
+  }
+  float stride() const { return hips_after_cycle().z - hips(0).z; }
+  float cycle_seconds() const { return n / c.clip.fps; }
+
+  // Frames of foot k in mid stance: single support on a flat sole.
+  std::vector<int> mid_stance(int k) const {
+    std::vector<int> out;
+    for (int i = 0; i < n; ++i)
+      if (flat[k][i] && lowest[1 - k][i] > 2.0f * kContactHeight) out.push_back(i);
+    return out;
+  }
+};
+
+const Measured& walker() {
+  static const Measured m;
+  return m;
+}
+
+float max_of(const std::vector<float>& v) { return *std::max_element(v.begin(), v.end()); }
+float min_of(const std::vector<float>& v) { return *std::min_element(v.begin(), v.end()); }
+
+// Values of v over [from, from + count) frames, wrapping around the cycle.
+std::vector<float> window(const std::vector<float>& v, int from, int count) {
+  std::vector<float> out;
+  const int n = static_cast<int>(v.size());
+  for (int i = 0; i < count; ++i) out.push_back(v[((from + i) % n + n) % n]);
+  return out;
+}
+
+float correlation(const std::vector<float>& a, const std::vector<float>& b) {
+  const size_t n = a.size();
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < n; ++i) ma += a[i], mb += b[i];
+  ma /= n, mb /= n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return static_cast<float>(sab / std::sqrt(saa * sbb));
+}
+
+// Rotation vector of q (axis * angle, radians), shortest arc.
+Vec3 log_map(Quat q) {
+  if (q.w < 0) q = -q;
+  const Vec3 v(q.x, q.y, q.z);
+  const float s = glm::length(v);
+  if (s < 1e-7f) return 2.0f * v;
+  return v * (2.0f * std::atan2(s, q.w) / s);
+}
+
+TEST(BuiltinWalker, SkeletonValidatesAndLegMapIsDetected) {
+  const Character& c = walker().c;
+  ASSERT_TRUE(c.skeleton.validate().ok()) << c.skeleton.validate().to_string();
+  EXPECT_GE(c.skeleton.joint_count(), 20);
+  EXPECT_LE(c.skeleton.joint_count(), 24);
+  const Result<LegMap> legs = detect_leg_map(c.skeleton);
+  ASSERT_TRUE(legs.ok()) << legs.status().to_string();
+  EXPECT_EQ(legs->hips, c.skeleton.find("Hips"));
+  EXPECT_EQ(c.skeleton.parents[legs->hips], kNoJoint);
+  EXPECT_EQ(legs->leg(Side::kLeft).upper, c.skeleton.find("LeftUpLeg"));
+  EXPECT_EQ(legs->leg(Side::kLeft).toe, c.skeleton.find("LeftToeBase"));
+  EXPECT_EQ(legs->leg(Side::kRight).foot, c.skeleton.find("RightFoot"));
+  for (const char* name : {"Spine", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm",
+                           "LeftForeArm", "LeftHand", "RightShoulder", "RightArm",
+                           "RightForeArm", "RightHand"})
+    EXPECT_NE(c.skeleton.find(name), kNoJoint) << name;
+}
+
+TEST(BuiltinWalker, RestPoseHasHumanProportionsFacingPlusZ) {
+  const Skeleton& s = walker().c.skeleton;
+  std::vector<Transform> m(s.joint_count());
+  local_to_model_unchecked(s.parents, s.rest, m);
+  auto at = [&](const char* name) { return m[s.find(name)].translation; };
+  EXPECT_NEAR(glm::length(at("LeftUpLeg") - at("LeftLeg")), 0.45f, 0.02f);
+  EXPECT_NEAR(glm::length(at("LeftLeg") - at("LeftFoot")), 0.43f, 0.02f);
+  EXPECT_NEAR(at("LeftFoot").y, 0.08f, 0.01f);
+  EXPECT_NEAR(at("LeftToeBase").z - at("LeftFoot").z, 0.14f, 0.01f);
+  EXPECT_GT(at("LeftToeBase").z, at("LeftFoot").z);  // toes point along +Z
+  EXPECT_GT(at("LeftUpLeg").x, 0.0f);                // the left leg is on +X
+  EXPECT_LT(at("RightUpLeg").x, 0.0f);
+  EXPECT_NEAR(at("LeftUpLeg").y, 0.96f, 0.03f);
+  EXPECT_LT(at("LeftHand").y, at("LeftArm").y - 0.4f);  // arms hang down
+  float top = 0.0f;
+  for (const Vec3& p : walker().c.mesh->positions) top = std::max(top, p.y);
+  EXPECT_NEAR(top, 1.75f, 0.03f);
+}
+
+TEST(BuiltinWalker, ClipIsOneCycleOf37FramesAt30Fps) {
+  const Character& c = walker().c;
+  EXPECT_EQ(c.name, "builtin_walker");
+  EXPECT_EQ(c.source, "<builtin>");
+  EXPECT_EQ(c.clip_name, "walk");
+  ASSERT_TRUE(c.clip.validate().ok()) << c.clip.validate().to_string();
   EXPECT_EQ(c.clip.frame_count, 37);
+  EXPECT_FLOAT_EQ(c.clip.fps, 30.0f);
+  EXPECT_EQ(c.clip.joint_count, c.skeleton.joint_count());
+  for (const Transform& t : c.clip.locals) {
+    ASSERT_TRUE(is_finite(t.translation));
+    ASSERT_NEAR(glm::length(Vec4(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w)),
+                1.0f, 1e-5f);
+  }
+  // No duplicated last frame: the last frame is not the first one again.
+  const Measured& w = walker();
+  EXPECT_GT(glm::length(w.hips(w.n - 1) - w.hips(0)), 1.0f);
+}
+
+TEST(BuiltinWalker, JointAnglesFollowClinicalGaitData) {
+  const Measured& w = walker();
+  const int n = w.n;
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k == 0 ? "left" : "right");
+    const int hs = w.strike(k);
+    ASSERT_GE(hs, 0);
+    auto frames = [&](double fraction) { return static_cast<int>(std::lround(fraction * n)); };
+    // Hip: ~+30 flexion at heel strike, ~-10 extension late in stance.
+    EXPECT_NEAR(w.hip[k][hs], 30.0f, 5.0f);
+    EXPECT_GE(max_of(w.hip[k]), 25.0f);
+    EXPECT_LE(max_of(w.hip[k]), 35.0f);
+    const float hip_min = min_of(window(w.hip[k], hs + frames(0.3), frames(0.4)));
+    EXPECT_NEAR(hip_min, -10.0f, 5.0f);
+    EXPECT_NEAR(min_of(w.hip[k]), hip_min, 1e-4f);  // the extension is in late stance
+    // Knee: ~5 at heel strike, 15-20 in loading response, 0-5 in mid stance,
+    // 60-65 peak in swing.
+    EXPECT_NEAR(w.knee[k][hs], 5.0f, 5.0f);
+    const float loading = max_of(window(w.knee[k], hs, frames(0.2)));
+    EXPECT_GE(loading, 15.0f - 5.0f);
+    EXPECT_LE(loading, 20.0f + 5.0f);
+    const float mid = min_of(window(w.knee[k], hs + frames(0.2), frames(0.3)));
+    EXPECT_GE(mid, 0.0f - 5.0f);
+    EXPECT_LE(mid, 5.0f + 5.0f);
+    EXPECT_GE(max_of(w.knee[k]), 60.0f - 5.0f);
+    EXPECT_LE(max_of(w.knee[k]), 65.0f + 5.0f);
+    // Ankle: ~0 at heel strike, 5-7 plantarflexion after it, ~+10
+    // dorsiflexion late in stance, 15-20 plantarflexion at toe-off.
+    EXPECT_NEAR(w.ankle[k][hs], 0.0f, 5.0f);
+    const float after_strike = min_of(window(w.ankle[k], hs, frames(0.15)));
+    EXPECT_GE(after_strike, -7.0f - 5.0f);
+    EXPECT_LE(after_strike, -5.0f + 5.0f);
+    const float late_stance = max_of(window(w.ankle[k], hs + frames(0.2), frames(0.35)));
+    EXPECT_NEAR(late_stance, 10.0f, 5.0f);
+    const float toe_off = min_of(window(w.ankle[k], hs + frames(0.5), frames(0.25)));
+    EXPECT_GE(toe_off, -20.0f - 5.0f);
+    EXPECT_LE(toe_off, -15.0f + 5.0f);
+  }
+}
+
+TEST(BuiltinWalker, RightLegIsTheLeftHalfACycleLater) {
+  const Measured& w = walker();
+  // Heel strikes half a cycle apart (37 frames: 18 or 19).
+  const int dl = (w.strike(1) - w.strike(0) + w.n) % w.n;
+  EXPECT_GE(dl, w.n / 2 - 1);
+  EXPECT_LE(dl, w.n / 2 + 1);
+  // Same ranges on both sides.
+  EXPECT_NEAR(max_of(w.knee[0]), max_of(w.knee[1]), 1.5f);
+  EXPECT_NEAR(min_of(w.hip[0]), min_of(w.hip[1]), 1.5f);
+}
+
+TEST(BuiltinWalker, CycleLoopsSeamlessly) {
+  const Measured& w = walker();
+  const Clip& clip = w.c.clip;
+  const int n = w.n;
+  // Predicts frame i from the three before it (quadratic in rotation vectors
+  // about frame i-1) and returns the angle to the actual frame (deg).
+  auto prediction_error = [&](int joint, int i) {
+    auto q = [&](int f) { return clip.frame(((f % n) + n) % n)[joint].rotation; };
+    const Quat base = q(i - 1);
+    const Vec3 r2 = log_map(glm::inverse(base) * q(i - 2));
+    const Vec3 r3 = log_map(glm::inverse(base) * q(i - 3));
+    const Vec3 predicted = -3.0f * r2 + r3;
+    return deg(glm::length(log_map(glm::inverse(base) * q(i)) - predicted));
+  };
+  for (int j = 0; j < clip.joint_count; ++j) {
+    SCOPED_TRACE(w.c.skeleton.names[j]);
+    float interior = 0.0f;
+    for (int i = 3; i < n; ++i) interior = std::max(interior, prediction_error(j, i));
+    const float seam = std::max({prediction_error(j, 0), prediction_error(j, 1),
+                                 prediction_error(j, 2)});
+    EXPECT_LT(seam, 1.0f);
+    // Nothing special happens at the seam.
+    EXPECT_LE(seam, interior + 0.05f);
+  }
+  // Root: one stride along +Z per cycle, no lateral drift, same height.
+  const Vec3 d = w.hips_after_cycle() - w.hips(0);
+  EXPECT_GE(d.z, 1.2f);
+  EXPECT_LE(d.z, 1.8f);
+  EXPECT_LT(std::abs(d.x), 0.02f);
+  EXPECT_LT(std::abs(d.y), 0.005f);
+}
+
+TEST(BuiltinWalker, WalksAtAHumanSpeed) {
+  const Measured& w = walker();
+  const float speed = w.stride() / w.cycle_seconds();
+  EXPECT_GE(speed, 1.0f);
+  EXPECT_LE(speed, 1.5f);
+  // Forward all the time.
+  for (int i = 1; i < w.n; ++i) EXPECT_GT(w.hips(i).z, w.hips(i - 1).z) << i;
+}
+
+TEST(BuiltinWalker, StanceFootDoesNotSlideInMidStance) {
+  const Measured& w = walker();
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k == 0 ? "left" : "right");
+    const std::vector<int> frames = w.mid_stance(k);
+    ASSERT_GE(frames.size(), 5u);  // ~0.13-0.33 of the cycle
+    const Vec3 first = w.world[frames[0]][w.side[k].foot].translation;
+    float drift = 0.0f;
+    for (int i : frames) {
+      EXPECT_LT(w.lowest[k][i], 0.002f) << i;  // it is the supporting foot
+      const Vec3 p = w.world[i][w.side[k].foot].translation;
+      drift = std::max(drift, glm::length(Vec2(p.x - first.x, p.z - first.z)));
+    }
+    EXPECT_LT(drift, 0.01f);
+  }
+}
+
+TEST(BuiltinWalker, FeetStayOnOrAboveTheGround) {
+  const Measured& w = walker();
+  for (int i = 0; i < w.n; ++i) {
+    EXPECT_GE(w.lowest[0][i], -0.002f) << i;
+    EXPECT_GE(w.lowest[1][i], -0.002f) << i;
+    // Some foot carries the body in every frame.
+    EXPECT_LT(std::min(w.lowest[0][i], w.lowest[1][i]), 0.002f) << i;
+  }
+}
+
+TEST(BuiltinWalker, StanceAndDoubleSupportFractionsAreHuman) {
+  const Measured& w = walker();
+  const double left = w.contact_fraction(0), right = w.contact_fraction(1);
+  const double both = w.double_support();
+  EXPECT_GE(left, 0.58);
+  EXPECT_LE(left, 0.65);
+  EXPECT_GE(right, 0.58);
+  EXPECT_LE(right, 0.65);
+  EXPECT_GE(both, 0.18);
+  EXPECT_LE(both, 0.26);
+  // Double support is the overlap: stance L + stance R - 1.
+  EXPECT_NEAR(both, left + right - 1.0, 0.01);
+}
+
+TEST(BuiltinWalker, SwingFootClearsTheGround) {
+  const Measured& w = walker();
+  for (int k = 0; k < 2; ++k) {
+    // Frames of single support of the other foot, away from this foot's own
+    // contact: the foot is in the air.
+    float clearance = std::numeric_limits<float>::max();
+    for (int i = 0; i < w.n; ++i) {
+      bool near_contact = false;
+      for (int d = -3; d <= 3; ++d) near_contact = near_contact || w.contact(k, i + d);
+      if (!near_contact) clearance = std::min(clearance, w.lowest[k][i]);
+    }
+    EXPECT_GT(clearance, 0.01f) << (k == 0 ? "left" : "right");
+  }
+}
+
+TEST(BuiltinWalker, PelvisMovesLikeAHumans) {
+  const Measured& w = walker();
+  std::vector<float> y, yaw, obliquity;
+  for (int i = 0; i < w.n; ++i) {
+    const Quat q = w.c.clip.frame(i)[0].rotation;
+    y.push_back(w.hips(i).y);
+    yaw.push_back(deg(yaw_of(q)));
+    obliquity.push_back(deg(std::asin((q * Vec3(1, 0, 0)).y)));  // +: left side up
+  }
+  const float travel = max_of(y) - min_of(y);
+  EXPECT_GE(travel, 0.03f);
+  EXPECT_LE(travel, 0.06f);
+  EXPECT_NEAR(max_of(yaw), 4.0f, 1.0f);
+  EXPECT_NEAR(min_of(yaw), -4.0f, 1.0f);
+  EXPECT_NEAR(max_of(obliquity), 5.0f, 1.0f);
+  EXPECT_NEAR(min_of(obliquity), -5.0f, 1.0f);
+  // The side of the swinging leg drops: left up while the left foot is down
+  // alone.
+  const std::vector<int> left_mid = w.mid_stance(0);
+  ASSERT_FALSE(left_mid.empty());
+  EXPECT_GT(obliquity[left_mid[0]], 0.0f);
+  // The thorax counter-rotates against the pelvis.
+  const int spine1 = w.c.skeleton.find("Spine1");
+  std::vector<float> thorax;
+  for (int i = 0; i < w.n; ++i) thorax.push_back(deg(yaw_of(w.world[i][spine1].rotation)));
+  EXPECT_LT(correlation(yaw, thorax), -0.9f);
+}
+
+TEST(BuiltinWalker, ArmsSwingOppositeToTheLegs) {
+  const Measured& w = walker();
+  EXPECT_GT(correlation(w.shoulder[0], w.hip[1]), 0.7f);
+  EXPECT_LT(correlation(w.shoulder[0], w.hip[0]), -0.7f);
+  EXPECT_GT(correlation(w.shoulder[1], w.hip[0]), 0.7f);
+  // When the right leg is furthest forward, so is the left hand.
+  const int right_forward = static_cast<int>(
+      std::max_element(w.hip[1].begin(), w.hip[1].end()) - w.hip[1].begin());
+  const Skeleton& s = w.c.skeleton;
+  const auto& frame = w.world[right_forward];
+  EXPECT_GT(frame[s.find("LeftHand")].translation.z,
+            frame[s.find("RightHand")].translation.z + 0.1f);
+}
+
+TEST(BuiltinWalker, MeshIsSkinnable) {
+  const Character& c = walker().c;
+  ASSERT_TRUE(c.mesh.has_value());
+  const SkinnedMesh& m = *c.mesh;
+  const size_t nv = m.positions.size();
+  ASSERT_GT(nv, 0u);
+  EXPECT_EQ(m.normals.size(), nv);
+  EXPECT_EQ(m.joints.size(), nv);
+  EXPECT_EQ(m.weights.size(), nv);
+  ASSERT_EQ(m.inverse_bind.size(), static_cast<size_t>(c.skeleton.joint_count()));
+  ASSERT_EQ(m.indices.size() % 3, 0u);
+  EXPECT_GT(m.indices.size() / 3, 1000u);
+  EXPECT_LT(m.indices.size() / 3, 20000u);
+  for (uint32_t i : m.indices) ASSERT_LT(i, nv);
+  EXPECT_FLOAT_EQ(m.base_color.r, m.base_color.g);
+  EXPECT_FLOAT_EQ(m.base_color.g, m.base_color.b);
+  EXPECT_NEAR(m.base_color.r, 0.5f, 0.1f);
+  std::vector<bool> used(c.skeleton.joint_count(), false);
+  for (size_t v = 0; v < nv; ++v) {
+    const Vec4& w = m.weights[v];
+    ASSERT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-5f) << v;
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_GE(w[k], 0.0f);
+      ASSERT_LT(m.joints[v][k], c.skeleton.joint_count());
+      if (w[k] > 0.0f) used[m.joints[v][k]] = true;
+    }
+    ASSERT_NEAR(glm::length(m.normals[v]), 1.0f, 1e-4f);
+  }
+  // The body parts carry skin.
+  for (const char* name : {"Hips", "Head", "LeftForeArm", "RightHand", "LeftLeg",
+                           "RightFoot", "LeftToeBase"})
+    EXPECT_TRUE(used[c.skeleton.find(name)]) << name;
+  // Triangles wind counter-clockwise seen from the side the normals face.
+  size_t wrong = 0;
+  for (size_t t = 0; t < m.indices.size(); t += 3) {
+    const Vec3 &a = m.positions[m.indices[t]], &b = m.positions[m.indices[t + 1]],
+               &d = m.positions[m.indices[t + 2]];
+    const Vec3 face = glm::cross(b - a, d - a);
+    const Vec3 n = m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] +
+                   m.normals[m.indices[t + 2]];
+    if (glm::dot(face, n) < 0.0f) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0u);
+}
+
+TEST(BuiltinWalker, SkinningTheRestPoseReturnsTheBindPositions) {
+  const Character& c = walker().c;
+  const SkinnedMesh& m = *c.mesh;
+  std::vector<Mat4> rest(c.skeleton.joint_count());
+  ASSERT_TRUE(local_to_model(c.skeleton, c.skeleton.rest, rest).ok());
+  float worst = 0.0f;
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    Vec4 p(0.0f);
+    for (int k = 0; k < 4; ++k) {
+      const int j = m.joints[v][k];
+      p += m.weights[v][k] * (rest[j] * m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
+    }
+    worst = std::max(worst, glm::length(Vec3(p) - m.positions[v]));
+  }
+  EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(BuiltinWalker, IsDeterministic) {
+  const Character a = make_builtin_walker();
+  const Character b = make_builtin_walker();
+  ASSERT_EQ(a.clip.locals.size(), b.clip.locals.size());
+  for (size_t i = 0; i < a.clip.locals.size(); ++i) {
+    ASSERT_EQ(a.clip.locals[i].translation, b.clip.locals[i].translation) << i;
+    ASSERT_EQ(a.clip.locals[i].rotation, b.clip.locals[i].rotation) << i;
+  }
+  EXPECT_EQ(a.mesh->positions, b.mesh->positions);
+  EXPECT_EQ(a.mesh->indices, b.mesh->indices);
+}
+
+TEST(BuiltinWalkerOptions, HeightScalesLengthsAndSpeed) {
+  WalkerOptions o;
+  o.height = 1.5f;
+  const Measured small(o);
+  const float ratio = 1.5f / 1.75f;
+  EXPECT_NEAR(small.stride() / walker().stride(), ratio, 0.01f);
+  const Skeleton& s = small.c.skeleton;
+  EXPECT_NEAR(glm::length(s.rest[s.find("LeftLeg")].translation), 0.45f * ratio, 0.005f);
+  for (int i = 0; i < small.n; ++i)
+    EXPECT_GE(std::min(small.lowest[0][i], small.lowest[1][i]), -0.002f);
+}
+
+TEST(BuiltinWalkerOptions, StrideScaleLengthensTheStepAndKeepsFeetPlanted) {
+  WalkerOptions o;
+  o.stride_scale = 1.2f;
+  const Measured longer(o);
+  const float ratio = longer.stride() / walker().stride();
+  EXPECT_GT(ratio, 1.08f);
+  EXPECT_LT(ratio, 1.3f);
+  for (int k = 0; k < 2; ++k) {
+    const std::vector<int> frames = longer.mid_stance(k);
+    ASSERT_GE(frames.size(), 3u);
+    const Vec3 first = longer.world[frames[0]][longer.side[k].foot].translation;
+    for (int i : frames) {
+      const Vec3 p = longer.world[i][longer.side[k].foot].translation;
+      EXPECT_LT(glm::length(Vec2(p.x - first.x, p.z - first.z)), 0.01f);
+    }
+  }
+  o.stride_scale = 0.8f;
+  EXPECT_LT(Measured(o).stride(), walker().stride() * 0.92f);
+}
+
+TEST(BuiltinWalkerOptions, MoreFramesSampleTheSameCycle) {
+  WalkerOptions o;
+  o.frames = 74;
+  o.fps = 60.0f;  // the same 1.23 s cycle, twice the frames
+  const Measured fine(o);
+  EXPECT_EQ(fine.n, 74);
+  EXPECT_NEAR(fine.stride(), walker().stride(), 0.01f);
+  // Even frames are the default walker's frames.
+  for (int i = 0; i < walker().n; ++i) {
+    EXPECT_NEAR(fine.knee[0][2 * i], walker().knee[0][i], 0.05f) << i;
+    EXPECT_NEAR(glm::length(fine.hips(2 * i) - walker().hips(i)), 0.0f, 0.005f) << i;
+  }
+}
+
+void expect_rejected(const WalkerOptions& o, const std::string& field) {
+  const Status st = o.validate();
+  EXPECT_EQ(st.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(st.message().find(field), std::string::npos) << st.message();
+  const Result<Character> r = try_make_builtin_walker(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kOutOfRange);
+}
+
+TEST(BuiltinWalkerOptions, DefaultsAreValid) {
+  EXPECT_TRUE(WalkerOptions{}.validate().ok());
+  EXPECT_TRUE(try_make_builtin_walker(WalkerOptions{}).ok());
+}
+
+TEST(BuiltinWalkerOptions, RejectsTooFewFrames) {
+  WalkerOptions o;
+  o.frames = 7;
+  expect_rejected(o, "frames");
+}
+
+TEST(BuiltinWalkerOptions, RejectsTooManyFrames) {
+  WalkerOptions o;
+  o.frames = 1001;
+  expect_rejected(o, "frames");
+}
+
+TEST(BuiltinWalkerOptions, RejectsNonPositiveFps) {
+  WalkerOptions o;
+  o.fps = 0.0f;
+  expect_rejected(o, "fps");
+}
+
+TEST(BuiltinWalkerOptions, RejectsNanFps) {
+  WalkerOptions o;
+  o.fps = std::numeric_limits<float>::quiet_NaN();
+  expect_rejected(o, "fps");
+}
+
+TEST(BuiltinWalkerOptions, RejectsHeightOutOfRange) {
+  WalkerOptions o;
+  o.height = 0.2f;
+  expect_rejected(o, "height");
+}
+
+TEST(BuiltinWalkerOptions, RejectsInfiniteHeight) {
+  WalkerOptions o;
+  o.height = std::numeric_limits<float>::infinity();
+  expect_rejected(o, "height");
+}
+
+TEST(BuiltinWalkerOptions, RejectsStrideScaleOutOfRange) {
+  WalkerOptions o;
+  o.stride_scale = 2.0f;
+  expect_rejected(o, "stride_scale");
+}
+
+TEST(BuiltinWalkerOptions, InvalidFieldsFallBackToDefaults) {
+  WalkerOptions o;
+  o.frames = -3;
+  o.fps = std::numeric_limits<float>::quiet_NaN();
+  o.stride_scale = 1.1f;  // valid: kept
+  const Character c = make_builtin_walker(o);
+  EXPECT_EQ(c.clip.frame_count, 37);
+  EXPECT_FLOAT_EQ(c.clip.fps, 30.0f);
+  EXPECT_TRUE(c.clip.validate().ok());
+  WalkerOptions kept;
+  kept.stride_scale = 1.1f;
+  const Character expected = make_builtin_walker(kept);
+  EXPECT_EQ(c.clip.locals.back().translation, expected.clip.locals.back().translation);
 }
 
 }  // namespace

@@ -85,7 +85,8 @@ TEST(CapsuleSegments, NearlyParallelMatchesBruteForce) {
     const Vec3 p1(u(rng), u(rng), u(rng));
     const Vec3 dir = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
     const Vec3 q1 = p1 + dir * 0.5f;
-    const Vec3 off = 0.1f * glm::normalize(glm::cross(dir, Vec3(0.3f, 1, 0.2f)));
+    const Vec3 off =
+        0.1f * glm::normalize(glm::cross(dir, Vec3(0.3f, 1, 0.2f)));
     const float tilt = std::pow(10.0f, -1.0f - 5.0f * (u(rng) + 1.0f) / 2.0f);
     const Vec3 bent = glm::normalize(dir + tilt * glm::normalize(off));
     const Vec3 p2 = p1 + off + dir * (0.3f * u(rng));
@@ -152,9 +153,9 @@ TEST(CapsuleSegments, DegeneratePoints) {
     EXPECT_NEAR(b.s, 0.5f, 1e-6f);
     // Beyond the end: distance to the endpoint.
     const Vec3 far(2, 0, 1);
-    EXPECT_NEAR(std::sqrt(closest_points_on_segments(far, far, p, q)
-                              .distance_squared),
-                std::sqrt(2.0f), 1e-6f);
+    EXPECT_NEAR(
+        std::sqrt(closest_points_on_segments(far, far, p, q).distance_squared),
+        std::sqrt(2.0f), 1e-6f);
   }
   // Two spheres (capsules of zero length).
   {
@@ -197,9 +198,9 @@ TEST(CapsuleLegs, LegsStandingApartDoNotTouch) {
 TEST(CapsuleLegs, LeftShinCrossingInFrontOfRightShinPenetrates) {
   // The left knee swings in and the shin crosses in front of the right shin,
   // the left foot landing beyond the right one.
-  const auto left =
-      leg_capsules(Vec3(0.09f, 0.9f, 0.0f), Vec3(0.05f, 0.5f, 0.06f),
-                   Vec3(-0.14f, 0.1f, 0.08f), Vec3(-0.16f, 0.03f, 0.22f), 0.06f);
+  const auto left = leg_capsules(
+      Vec3(0.09f, 0.9f, 0.0f), Vec3(0.05f, 0.5f, 0.06f),
+      Vec3(-0.14f, 0.1f, 0.08f), Vec3(-0.16f, 0.03f, 0.22f), 0.06f);
   const auto right = standing_leg(-0.09f);
   float sep = 1.0f;
   int li = -1, ri = -1;

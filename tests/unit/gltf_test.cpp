@@ -455,7 +455,8 @@ TEST(GltfMalformed, GarbageBytesAreParseErrors) {
   EXPECT_EQ(c.status().code(), StatusCode::kParseError);
   EXPECT_NE(c.status().message().find("garbage.bin"), std::string::npos);
   // A GLB header with nonsense lengths.
-  const std::string glb("glTF\x02\0\0\0\xff\xff\0\0\x10\0\0\0JSON{}", 26);
+  static const char kGlb[] = "glTF\x02\0\0\0\xff\xff\0\0\x10\0\0\0JSON{}";
+  const std::string glb(kGlb, sizeof kGlb - 1);
   c = parse_gltf(as_bytes(glb), "bad.glb");
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().code(), StatusCode::kParseError);

@@ -163,8 +163,8 @@ TEST(TwoBoneIk, KneeInPolePlaneOnPoleSide) {
     ++tested;
     const Solve r = solve(leg, target);
     ASSERT_TRUE(r.status.ok());
-    const Vec3 n = glm::normalize(
-        glm::cross(target - leg.hip, leg.pole - leg.hip));
+    const Vec3 n =
+        glm::normalize(glm::cross(target - leg.hip, leg.pole - leg.hip));
     EXPECT_LT(std::abs(glm::dot(r.knee - leg.hip, n)), 1e-4f)
         << "knee out of the (start, target, pole) plane, case " << tested;
     // The knee's offset from the hip->target line points toward the pole.
@@ -192,8 +192,8 @@ TEST(TwoBoneIk, KneeTurnsOnlyAboutItsHinge) {
     ++i;
     const Solve r = solve(leg, target, 1.0f);
     ASSERT_TRUE(r.status.ok());
-    const Vec3 hinge_old = glm::normalize(
-        glm::cross(leg.knee - leg.hip, leg.ankle - leg.knee));
+    const Vec3 hinge_old =
+        glm::normalize(glm::cross(leg.knee - leg.hip, leg.ankle - leg.knee));
     const Vec3 hinge_new =
         glm::normalize(glm::cross(r.knee - leg.hip, r.ankle - r.knee));
     EXPECT_GT(glm::dot(r.start_correction * hinge_old, hinge_new), 1.0f - 1e-4f)
@@ -328,8 +328,8 @@ TEST(TwoBoneIk, KneeDoesNotFlipAcrossHipKneeAndHipPoleLines) {
     float max_step = 0.0f;
     for (int i = 0; i <= steps; ++i) {
       const float a = a0 + (a1 - a0) * i / steps;
-      const Vec3 target = leg.hip + Vec3(lateral, -radius * std::cos(a),
-                                         radius * std::sin(a));
+      const Vec3 target =
+          leg.hip + Vec3(lateral, -radius * std::cos(a), radius * std::sin(a));
       const Solve r = solve(leg, target);
       ASSERT_TRUE(r.status.ok());
       const Vec3 u = glm::normalize(target - leg.hip);
@@ -346,8 +346,8 @@ TEST(TwoBoneIk, KneeDoesNotFlipAcrossHipKneeAndHipPoleLines) {
 
 TEST(TwoBoneIk, PoleOnTargetLineKeepsPreviousBendPlane) {
   const Leg leg = canonical_leg(0.45f, 0.43f, 0.5f);
-  const Vec3 hinge = glm::normalize(
-      glm::cross(leg.knee - leg.hip, leg.ankle - leg.knee));
+  const Vec3 hinge =
+      glm::normalize(glm::cross(leg.knee - leg.hip, leg.ankle - leg.knee));
   // Targets in the posed bend plane, in front of and behind the ankle.
   for (const Vec3 target : {leg.ankle + Vec3(0.0f, 0.1f, 0.15f),
                             leg.ankle + Vec3(0.0f, 0.12f, -0.1f)}) {
@@ -375,6 +375,28 @@ TEST(TwoBoneIk, StraightPosedKneeBendsTowardPole) {
   EXPECT_LT(glm::length(r.ankle - target), 1e-4f);
   EXPECT_GT(r.knee.z - leg.hip.z, 0.1f);  // knee forward, toward the pole
   EXPECT_LT(std::abs(r.knee.x), 1e-4f);
+}
+
+// Mocap stance knees are often a degree or two past straight. The knee then
+// counts as bent by a negative angle about its own hinge: it bends forward
+// toward the pole, and the thigh does not spin half a turn to get there.
+TEST(TwoBoneIk, HyperextendedKneeBendsForwardWithoutTwistingThigh) {
+  Leg leg = canonical_leg(0.45f, 0.43f, -0.03f);  // knee 1.7 deg backward
+  leg.pole = leg.knee + Vec3(0.0f, 0.0f, 0.3f);
+  const Vec3 target = leg.ankle + Vec3(0.0f, 0.15f, 0.0f);
+  const Solve r = solve(leg, target);
+  ASSERT_TRUE(r.status.ok());
+  EXPECT_LT(glm::length(r.ankle - target), 1e-4f);
+  EXPECT_GT(r.knee.z - leg.hip.z, 0.05f);
+  // The thigh's whole turn is (nearly) just the swing of its direction: no
+  // twist about itself (a wrong hinge sign would add half a turn).
+  const float thigh_turn =
+      2.0f * std::acos(std::min(1.0f, std::abs(r.start_correction.w)));
+  const float swing =
+      std::acos(std::min(1.0f, glm::dot(glm::normalize(r.knee - leg.hip),
+                                        glm::normalize(leg.knee - leg.hip))));
+  EXPECT_LT(thigh_turn, swing + 0.05f)
+      << "thigh turned by " << thigh_turn << " rad for a swing of " << swing;
 }
 
 TEST(TwoBoneIk, WeightZeroLeavesPoseUnchanged) {
@@ -538,8 +560,8 @@ Rig make_rig(bool twist) {
     knee_offset = Vec3(0.0f, -0.25f, 0.0f);
   }
   r.lower = add("lower", parent, knee_offset, glm::angleAxis(0.6f, x));
-  r.foot = add("foot", r.lower, Vec3(0.0f, -0.43f, 0.0f),
-               glm::angleAxis(-0.2f, x));
+  r.foot =
+      add("foot", r.lower, Vec3(0.0f, -0.43f, 0.0f), glm::angleAxis(-0.2f, x));
   r.toe = add("toe", r.foot, Vec3(0.0f, -0.05f, 0.14f), Quat(1, 0, 0, 0));
   r.local = s.rest;
   return r;
@@ -551,8 +573,9 @@ void run_helper_case(bool twist) {
   ASSERT_TRUE(local_to_model(rig.skeleton, rig.local, model).ok());
 
   const Vec3 target = model[rig.foot].translation + Vec3(0.04f, 0.12f, 0.1f);
-  const Quat desired_foot = glm::normalize(
-      glm::angleAxis(0.25f, Vec3(0, 1, 0)) * glm::angleAxis(0.1f, Vec3(1, 0, 0)));
+  const Quat desired_foot =
+      glm::normalize(glm::angleAxis(0.25f, Vec3(0, 1, 0)) *
+                     glm::angleAxis(0.1f, Vec3(1, 0, 0)));
   Quat cs, cm;
   float residual = -1.0f;
   TwoBoneIkJob job;
@@ -575,7 +598,8 @@ void run_helper_case(bool twist) {
   std::vector<Transform> local = rig.local;
   local[rig.upper].rotation = r.start_local;
   local[rig.lower].rotation = r.mid_local;
-  local[rig.foot].rotation = local_rotation_for_model(r.mid_model, desired_foot);
+  local[rig.foot].rotation =
+      local_rotation_for_model(r.mid_model, desired_foot);
   std::vector<Transform> after(local.size());
   ASSERT_TRUE(local_to_model(rig.skeleton, local, after).ok());
 
@@ -600,7 +624,9 @@ void run_helper_case(bool twist) {
             1.0f - 1e-6f);
 }
 
-TEST(TwoBoneIkHelpers, FootKeepsDesiredModelRotation) { run_helper_case(false); }
+TEST(TwoBoneIkHelpers, FootKeepsDesiredModelRotation) {
+  run_helper_case(false);
+}
 
 TEST(TwoBoneIkHelpers, ThighTwistJointBetweenStartAndMid) {
   run_helper_case(true);

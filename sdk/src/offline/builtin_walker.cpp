@@ -423,15 +423,17 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k, Side si
 // the leg's pre-swing, the second double support.
 constexpr double kOppositeStrike = 0.50;
 constexpr double kToeOff = 0.615;
-// The trailing ankle is solved to keep the toes on the ground between these
-// phases, blended with the prescribed curve at both ends.
-constexpr double kPushOffIn0 = 0.47, kPushOffIn1 = 0.505;
+// Push-off: between these phases the trailing leg's ankle and knee are
+// corrected (smallest change) so its toes stay on the ground with the leading
+// foot; the correction fades in and out at both ends. Prescribed curves alone
+// leave the two feet up to ~2 cm apart in height here.
+constexpr double kPushOffIn0 = 0.44, kPushOffIn1 = 0.53;
 constexpr double kPushOffOut0 = 0.58, kPushOffOut1 = 0.63;
-// Toes: flat on the ground in push-off, relaxing after toe-off, and raised a
-// little in swing (extensor tone), which gives the toe clearance.
 // Foot flat from loading response to heel rise (phases of the leg's cycle).
 constexpr double kFootFlat0 = 0.06, kFootFlat1 = 0.12;
 constexpr double kHeelRise0 = 0.28, kHeelRise1 = 0.38;
+// Toes: flat on the ground in push-off, relaxing after toe-off, and raised a
+// little in swing (extensor tone), which helps the toe clearance.
 constexpr double kToeRelaxStart = 0.64, kToeRelaxLength = 0.14;
 constexpr double kSwingToeLift = 20.0;  // deg, peak at mid swing
 
@@ -544,8 +546,8 @@ class WalkModel {
     return sole_point(c, sole_[static_cast<int>(side)][i]);
   }
 
-  // Both legs at phase t, with the trailing ankle in push-off solved so the
-  // toes stay on the ground as long as the leading foot is down.
+  // Both legs at phase t; in push-off the trailing leg's ankle and knee are
+  // corrected so its toes stay on the ground while the leading foot is down.
   void legs(double t, LegChain out[kSideCount]) const {
     const Quat pelvis_w = pelvis(t);
     double phase[kSideCount] = {wrap01(t), wrap01(t + 0.5)};
@@ -554,9 +556,15 @@ class WalkModel {
       out[s] = chain(static_cast<Side>(s), pelvis_w, a[s], phase[s]);
     for (int s = 0; s < kSideCount; ++s) {
       const double p = phase[s];
-      const double w = smooth01((p - kPushOffIn0) / (kPushOffIn1 - kPushOffIn0)) *
-                       (1.0 - smooth01((p - kPushOffOut0) / (kPushOffOut1 - kPushOffOut0)));
-      if (w <= 0.0) continue;
+      const double fade_out =
+          1.0 - smooth01((p - kPushOffOut0) / (kPushOffOut1 - kPushOffOut0));
+      // Keeping the toes down (the leading foot is lower) fades in early;
+      // pulling the body down onto a leading foot still in the air only from
+      // the opposite heel strike on, so the heel lands when it reaches the
+      // ground. Both are 0 when the feet are level: the switch is smooth.
+      const double w_keep = smooth01((p - kPushOffIn0) / (kOppositeStrike - kPushOffIn0)) * fade_out;
+      const double w_pull = smooth01((p - kOppositeStrike) / (kPushOffIn1 - kOppositeStrike)) * fade_out;
+      if (w_keep <= 0.0) continue;
       const Side side = static_cast<Side>(s), other = static_cast<Side>(1 - s);
       const float ground = lowest(other, out[1 - s]).second;
       // Smallest change of ankle and knee (deg) that puts the trailing sole
@@ -579,6 +587,7 @@ class WalkModel {
         da = std::clamp(da - e * ga / g2, -40.0, 40.0);
         dk = std::clamp(dk - e * gk / g2, -40.0, 40.0);
       }
+      const double w = lowest(side, out[s]).second > ground ? w_keep : w_pull;
       LegAngles b = a[s];
       b.ankle += w * da;
       b.knee += w * dk;

@@ -1,5 +1,6 @@
 #include "gait/runtime/asset_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -458,7 +459,11 @@ Result<std::shared_ptr<const MotionAsset>> load_motion_asset(const std::string& 
   Result<uint64_t> payload_size = check_header(bytes, file_size, path);
   if (!payload_size.ok()) return payload_size.status();
 
-  bytes.resize(kAssetHeaderSize + *payload_size);
+  if (*payload_size > std::numeric_limits<size_t>::max() - kAssetHeaderSize)
+    return Status{StatusCode::kUnsupported,
+                  path + ": payload of " + std::to_string(*payload_size) +
+                      " bytes does not fit in this process's memory"};
+  bytes.resize(kAssetHeaderSize + static_cast<size_t>(*payload_size));
   const size_t want = static_cast<size_t>(*payload_size);
   const size_t got = std::fread(bytes.data() + kAssetHeaderSize, 1, want, f);
   if (got != want || std::ferror(f))

@@ -34,19 +34,38 @@ Status check_capsules(const char* side, std::span<const Capsule> capsules) {
       return invalid(buf);
     }
     if (c.radius < 0.0f) {
-      std::snprintf(buf, sizeof(buf),
-                    "%s[%zu].radius is %g m; expected >= 0", side, i,
-                    c.radius);
+      std::snprintf(buf, sizeof(buf), "%s[%zu].radius is %g m; expected >= 0",
+                    side, i, c.radius);
       return invalid(buf);
     }
   }
   return Status::Ok();
 }
 
+// True when every check of validate() passes, without building a Status.
+// x - x is 0 for a finite x and NaN otherwise, so one sum tests them all.
+bool passes_checks(const LegCollisionJob& j) {
+  if (j.min_separation == nullptr || j.left.empty() || j.right.empty()) {
+    return false;
+  }
+  float z = 0.0f;
+  bool radii_ok = true;
+  for (std::span<const Capsule> side : {j.left, j.right}) {
+    for (const Capsule& c : side) {
+      z += (c.a.x - c.a.x) + (c.a.y - c.a.y) + (c.a.z - c.a.z) +
+           (c.b.x - c.b.x) + (c.b.y - c.b.y) + (c.b.z - c.b.z) +
+           (c.radius - c.radius);
+      radii_ok &= c.radius >= 0.0f;
+    }
+  }
+  return z == 0.0f && radii_ok;
+}
+
 }  // namespace
 
 SegmentClosestPoints closest_points_on_segments(const Vec3& p1, const Vec3& q1,
-                                                const Vec3& p2, const Vec3& q2) {
+                                                const Vec3& p2,
+                                                const Vec3& q2) {
   const Vec3 d1 = q1 - p1;
   const Vec3 d2 = q2 - p2;
   const Vec3 r = p1 - p2;
@@ -113,7 +132,8 @@ SegmentClosestPoints closest_points_on_segments(const Vec3& p1, const Vec3& q1,
 }
 
 float capsule_separation(const Capsule& x, const Capsule& y) {
-  const SegmentClosestPoints cp = closest_points_on_segments(x.a, x.b, y.a, y.b);
+  const SegmentClosestPoints cp =
+      closest_points_on_segments(x.a, x.b, y.a, y.b);
   return std::sqrt(cp.distance_squared) - x.radius - y.radius;
 }
 
@@ -131,7 +151,11 @@ Status LegCollisionJob::validate() const {
 }
 
 Status LegCollisionJob::run() const {
-  GAIT_RETURN_IF_ERROR(validate());
+  // validate() only when the fast checks fail: it builds the message.
+  if (!passes_checks(*this)) {
+    Status st = validate();
+    if (!st.ok()) return st;
+  }
   float best = capsule_separation(left[0], right[0]);
   int best_left = 0;
   int best_right = 0;

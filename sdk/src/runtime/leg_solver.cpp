@@ -147,4 +147,35 @@ Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
   return Status::Ok();
 }
 
+Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
+                   float soft_start, float max_drop, const Vec3& forward, LegRepair* out) {
+  auto goal_of = [&](int s) {
+    return foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
+                       in[s].fk_source_rotation, in[s].lock, in[s].tip_local);
+  };
+  float drop = 0.0f;
+  // Blended goals move with the body, so the drop is refined a few times.
+  for (int iter = 0; max_drop > 0.0f && iter < 4; ++iter) {
+    float more = 0.0f;
+    for (int s = 0; s < kSideCount; ++s)
+      more = std::max(more, pelvis_drop_needed(fk[s].upper.translation, goal_of(s).position,
+                                               soft_reach(fk[s], soft_start)));
+    more = std::min(more, max_drop - drop);
+    if (more <= 1e-6f) break;
+    drop += more;
+    for (int s = 0; s < kSideCount; ++s) {
+      fk[s].upper.translation.y -= more;
+      fk[s].lower.translation.y -= more;
+      fk[s].foot.translation.y -= more;
+      fk[s].tip.y -= more;
+    }
+  }
+  out->pelvis_drop = drop;
+  for (int s = 0; s < kSideCount; ++s) {
+    out->goal[s] = goal_of(s);
+    GAIT_RETURN_IF_ERROR(solve_leg(fk[s], out->goal[s], soft_start, forward, &out->leg[s]));
+  }
+  return Status::Ok();
+}
+
 }  // namespace gait

@@ -108,9 +108,9 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
       }
     }
   // Capsule radii: shrink them (all by one factor) if the source cycle's own
-  // legs would touch, keeping 2 mm of clearance, so the reference motion is
-  // collision-free by definition.
-  constexpr float kClearance = 0.002f;
+  // legs would come within 1 cm, so the reference motion is
+  // collision-free by definition, with room to spare.
+  constexpr float kClearance = 0.01f;
   float k_scale = 1.0f;
   for (int f = 0; f < n; ++f) {
     Vec3 pl[4], pr[4];

@@ -121,6 +121,8 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
   };
 
   float ik_error = 0.0f, drift = 0.0f, excess = -1e9f, min_sep = 1e9f;
+  const float max_drop = set.max_pelvis_drop * (a.leg(Side::kLeft).upper_length +
+                                                a.leg(Side::kLeft).lower_length);
   LegFrame prev{}, cur{};
   for (int k = n - 1; k < 3 * n; ++k) {
     const Transform& root = roots[k];
@@ -129,9 +131,7 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
     const Vec3 forward = root.rotation * Vec3(0.0f, 0.0f, 1.0f);
     // Legs as animated, the lock and goal of each foot.
     LegPose fk[kSideCount];
-    FootLock lock[kSideCount];
-    PhaseState ph[kSideCount];
-    Vec3 tip_local[kSideCount];
+    FootGoalInput in[kSideCount];
     for (int s = 0; s < kSideCount; ++s) {
       const Side side = static_cast<Side>(s);
       const LegJoints& l = c.legs.legs[s];
@@ -141,70 +141,45 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
       fk[s].foot = root * model[l.foot];
       fk[s].tip = g.tip != kNoJoint ? transform_point(root, model[g.tip].translation)
                                     : fk[s].foot.translation;
-      ph[s] = phase_state(a, side, static_cast<float>(k));
+      in[s].phase = phase_state(a, side, static_cast<float>(k));
       // The lock: the FK foot where this stance's Supporting starts.
       int ks = k;
-      if (ph[s].phase == FootPhase::kLanding) {
-        ks = k + static_cast<int>(std::lround(ph[s].frames_to_support));
-      } else if (ph[s].phase != FootPhase::kFlying) {
+      if (in[s].phase.phase == FootPhase::kLanding) {
+        ks = k + static_cast<int>(std::lround(in[s].phase.frames_to_support));
+      } else if (in[s].phase.phase != FootPhase::kFlying) {
         const int t = a.timeline(side).support_start;
         ks = k - (((k - t) % n) + n) % n;
       }
-      lock[s] = lock_at(ks, l);
+      in[s].lock = lock_at(ks, l);
       const Transform& src_foot = model[l.foot];
-      tip_local[s] = g.tip != kNoJoint ? glm::conjugate(src_foot.rotation) *
-                                             (model[g.tip].translation - src_foot.translation)
-                                       : Vec3(0.0f);
+      in[s].fk_source_rotation = src_foot.rotation;
+      in[s].tip_local = g.tip != kNoJoint ? glm::conjugate(src_foot.rotation) *
+                                                (model[g.tip].translation - src_foot.translation)
+                                          : Vec3(0.0f);
     }
-    auto goal_of = [&](int s) {
-      return foot_target(ph[s], {fk[s].foot.translation, fk[s].foot.rotation},
-                         model[c.legs.legs[s].foot].rotation, lock[s], tip_local[s]);
-    };
-    // Pelvis drop: lower the body (and so every FK joint) just enough that
-    // the goals come within the legs' soft reach.
-    float drop = 0.0f;
-    if (set.max_pelvis_drop > 0.0f) {
-      const float max_drop = set.max_pelvis_drop * (a.leg(Side::kLeft).upper_length +
-                                                    a.leg(Side::kLeft).lower_length);
-      // Blended goals move with the body, so refine the drop a few times.
-      for (int iter = 0; iter < 4; ++iter) {
-        float more = 0.0f;
-        for (int s = 0; s < kSideCount; ++s)
-          more = std::max(more, pelvis_drop_needed(fk[s].upper.translation, goal_of(s).position,
-                                                   soft_reach(fk[s], set.soft_ik_start)));
-        more = std::min(more, max_drop - drop);
-        if (more <= 1e-6f) break;
-        drop += more;
-        for (LegPose& leg : fk) {
-          leg.upper.translation.y -= more;
-          leg.lower.translation.y -= more;
-          leg.foot.translation.y -= more;
-          leg.tip.y -= more;
-        }
-      }
+    LegRepair rep;
+    if (!repair_legs(fk, in, set.soft_ik_start, max_drop, forward, &rep).ok()) {
+      q.reason = DiscardReason::kIk;
+      q.ik_error = 1e9f;
+      return q;
     }
     for (int s = 0; s < kSideCount; ++s) {
-      LegSolve sol;
-      if (!solve_leg(fk[s], goal_of(s), set.soft_ik_start, forward, &sol).ok()) {
-        q.reason = DiscardReason::kIk;
-        q.ik_error = 1e9f;
-        return q;
-      }
+      const LegSolve& sol = rep.leg[s];
       cur.hip[s] = fk[s].upper.translation;
       cur.knee[s] = sol.knee;
       cur.ankle[s] = sol.ankle;
       cur.tip[s] = sol.tip;
-      cur.lock[s] = lock[s].position;
-      cur.phase[s] = ph[s].phase;
+      cur.lock[s] = in[s].lock.position;
+      cur.phase[s] = in[s].phase.phase;
       cur.residual[s] = sol.residual;
       if (k >= n) {
         // Below kIkNoiseFloor a residual is the float round-off of the solve.
         if (sol.residual > kIkNoiseFloor) ik_error += sol.residual;
-        if (ph[s].phase == FootPhase::kSupporting)
-          drift = std::max(drift, glm::length(sol.ankle - lock[s].position));
+        if (in[s].phase.phase == FootPhase::kSupporting)
+          drift = std::max(drift, glm::length(sol.ankle - in[s].lock.position));
       }
     }
-    cur.pelvis_drop = drop;
+    cur.pelvis_drop = rep.pelvis_drop;
     if (k >= n) {
       excess = std::max(excess, frame_excess(a, prev, cur));
       min_sep = std::min(min_sep, min_leg_separation(a, cur));

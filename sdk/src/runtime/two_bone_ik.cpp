@@ -40,12 +40,12 @@ Status invalid(const std::string& what) {
 
 Status check_transform(const char* name, const Transform& t) {
   if (!is_finite(t.translation)) {
-    return invalid(std::string(name) + ".translation is not finite: " +
-                   str(t.translation));
+    return invalid(std::string(name) +
+                   ".translation is not finite: " + str(t.translation));
   }
   if (!finite(t.rotation)) {
-    return invalid(std::string(name) + ".rotation is not finite: " +
-                   str(t.rotation));
+    return invalid(std::string(name) +
+                   ".rotation is not finite: " + str(t.rotation));
   }
   return Status::Ok();
 }
@@ -53,11 +53,10 @@ Status check_transform(const char* name, const Transform& t) {
 // A unit vector perpendicular to the unit vector `u`, chosen from the axis u
 // is least aligned with, so the choice is deterministic.
 Vec3 any_perpendicular(const Vec3& u) {
-  const Vec3 a = std::abs(u.x) < std::abs(u.y)
-                     ? (std::abs(u.x) < std::abs(u.z) ? Vec3(1, 0, 0)
-                                                      : Vec3(0, 0, 1))
-                     : (std::abs(u.y) < std::abs(u.z) ? Vec3(0, 1, 0)
-                                                      : Vec3(0, 0, 1));
+  const Vec3 a =
+      std::abs(u.x) < std::abs(u.y)
+          ? (std::abs(u.x) < std::abs(u.z) ? Vec3(1, 0, 0) : Vec3(0, 0, 1))
+          : (std::abs(u.y) < std::abs(u.z) ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
   return glm::normalize(glm::cross(u, a));
 }
 
@@ -269,7 +268,7 @@ Status TwoBoneIkJob::run() const {
   const float across = std::sqrt(std::max(0.0f, upper2 - along * along));
   const Vec3 v = bend_direction(u, ab, bc, upper, lower, se, pole - s, tiny);
   const Vec3 knee_offset = u * along + v * across;  // new knee - hip
-  const Vec3 end_offset = u * d;                     // new ankle - hip
+  const Vec3 end_offset = u * d;                    // new ankle - hip
 
   // New thigh frame: bone direction, hinge (bend plane normal), third axis.
   const Vec3 xn = knee_offset * inv_upper;
@@ -294,7 +293,8 @@ Status TwoBoneIkJob::run() const {
   // start: the rotation taking the posed frame to the new one.
   const glm::mat3 frame_new(xn, yn, zn);
   const glm::mat3 frame_old(xo, yo, zo);
-  Quat cs = glm::normalize(glm::quat_cast(frame_new * glm::transpose(frame_old)));
+  Quat cs =
+      glm::normalize(glm::quat_cast(frame_new * glm::transpose(frame_old)));
 
   // mid: about the new hinge, from the shin as carried by start's correction
   // to the shin direction that puts the ankle on its goal.

@@ -19,8 +19,8 @@ struct Capsule {
 
 // Closest points of segment p1-q1 and segment p2-q2.
 struct SegmentClosestPoints {
-  float s = 0.0f;                // on_first = p1 + s * (q1 - p1), s in [0, 1]
-  float t = 0.0f;                // on_second = p2 + t * (q2 - p2), t in [0, 1]
+  float s = 0.0f;  // on_first = p1 + s * (q1 - p1), s in [0, 1]
+  float t = 0.0f;  // on_second = p2 + t * (q2 - p2), t in [0, 1]
   Vec3 on_first{0.0f};
   Vec3 on_second{0.0f};
   float distance_squared = 0.0f;  // |on_first - on_second|^2 (m^2)

@@ -83,4 +83,26 @@ struct LegSolve {
 Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
                  const Vec3& forward, LegSolve* out);
 
+// Everything one foot's goal depends on at one instant.
+struct FootGoalInput {
+  PhaseState phase;
+  FootLock lock;               // the planted (or, Landing, predicted) foot
+  Quat fk_source_rotation;     // the foot's root-space rotation in the cycle now
+  Vec3 tip_local{0.0f};        // toe in the foot's frame
+};
+
+struct LegRepair {
+  LegSolve leg[kSideCount];
+  FootTarget goal[kSideCount];
+  float pelvis_drop = 0.0f;  // m the body was lowered
+};
+
+// The per-phase foot repair of both legs at one instant: goals from the
+// phases, a pelvis drop (up to max_drop m; 0 = off) that brings the goals
+// within the legs' soft reach, then IK. `fk` is the animated legs (any space
+// with Y up) and is lowered in place by the drop. The bake and the run-time
+// controller both call this, so they judge and play the same motion.
+Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
+                   float soft_start, float max_drop, const Vec3& forward, LegRepair* out);
+
 }  // namespace gait

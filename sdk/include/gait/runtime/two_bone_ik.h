@@ -22,11 +22,13 @@
 //   GAIT_RETURN_IF_ERROR(ik.run());
 //   const TwoBoneIkRotations r = two_bone_ik_rotations(
 //       start_fix, mid_fix, pose.model[hips].rotation,
-//       ik.start.rotation, ik.start.rotation /* mid's parent */, ik.mid.rotation);
+//       ik.start.rotation, ik.start.rotation /* mid's parent */,
+//       ik.mid.rotation);
 //   pose.local[leg.upper].rotation = r.start_local;
 //   pose.local[leg.lower].rotation = r.mid_local;
 //   // Keep the foot's model rotation (e.g. the locked one):
-//   pose.local[leg.foot].rotation = local_rotation_for_model(r.mid_model, foot_goal_rotation);
+//   pose.local[leg.foot].rotation = local_rotation_for_model(r.mid_model,
+//   foot_goal_rotation);
 #pragma once
 
 #include "gait/core/math.h"

@@ -1,0 +1,130 @@
+// ParamIndex: a FLANN k-d tree over the valid quality samples of an asset,
+// keyed by outcome (what a deformation does), so a desired motion finds the
+// nearest deformation that keeps the chosen quality (DESIGN.md step 8).
+//
+// The key of an outcome o is 4-D and normalized, so one unit on each axis
+// counts the same:
+//   ( o.speed_along   / speed_unit,
+//     o.speed_across  / speed_unit,
+//     o.turn_rate     / turn_rate_unit,
+//     wrap(o.facing_offset) / facing_unit )
+// wrap() maps an angle to [-pi, pi]. The facing offset is an angle, so its
+// difference is the wrapped one: facings of +3.1 and -3.1 rad are 0.083 rad
+// apart, not 6.2. The distance of a sample to a query is the Euclidean norm
+// of the key difference with that wrapped facing term; it is exact (the tree
+// is searched a second time across the +-pi seam when the seam is closer
+// than the k-th neighbour found), not an approximation.
+//
+// An index is immutable after build() and shared (std::shared_ptr<const>) by
+// any number of controllers on any number of threads.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "gait/core/status.h"
+#include "gait/runtime/motion_asset.h"
+
+namespace gait {
+
+struct ParamIndexOptions {
+  // The paper's controllable quality: samples below it are left out, as are
+  // discarded (invalid) samples whatever their quality. [0, 1].
+  float min_quality = 0.5f;
+  // Neighbours considered per query (1..ParamIndex::kMaxNeighbours).
+  int k = 8;
+  // The choice among the k: normalized distance + quality_weight * (1 - q),
+  // lowest wins. Finite and >= 0; 0 = the plain nearest neighbour.
+  float quality_weight = 0.25f;
+  // Normalization of the outcome key: metres per second for the two speeds,
+  // radians per second for the turn rate, radians for the facing offset.
+  // A difference of one unit of each counts the same. Finite and > 0.
+  float speed_unit = 0.25f;
+  float turn_rate_unit = 0.5f;
+  float facing_unit = 0.35f;
+};
+
+struct ParamQuery {
+  Outcome desired;  // speed along/across the facing, turn rate, facing offset (any angle)
+};
+
+struct ParamMatch {
+  int sample = -1;       // index into asset.samples()
+  float distance = 0.0f; // normalized outcome distance of that sample (key units)
+  float score = 0.0f;    // distance + quality_weight * (1 - quality) (lower is better)
+};
+
+class ParamIndex {
+ public:
+  // Largest k, and the capacity of the per-query neighbour list kept on the
+  // stack by find().
+  static constexpr int kMaxNeighbours = 64;
+
+  // Builds the tree over the samples that are valid and have
+  // quality >= options.min_quality. Fails with
+  //   kInvalidArgument  asset is null;
+  //   kOutOfRange       an option is outside its documented range (the
+  //                     message names the field and the value);
+  //   kNotFound         no sample qualifies (the message gives how many
+  //                     samples there are, how many are valid and the
+  //                     threshold).
+  static Result<std::shared_ptr<const ParamIndex>> build(
+      std::shared_ptr<const MotionAsset> asset, const ParamIndexOptions& options = {});
+
+  const MotionAsset& asset() const { return *asset_; }
+  const std::shared_ptr<const MotionAsset>& asset_ptr() const { return asset_; }
+  const ParamIndexOptions& options() const { return options_; }
+  // Number of samples in the tree (those that qualified).
+  int size() const { return static_cast<int>(ids_.size()); }
+  // Asset sample index of tree point i (0 <= i < size()).
+  int sample_of(int i) const { return ids_[static_cast<size_t>(i)]; }
+
+  // The best (lowest score) of the k nearest qualifying samples; ties go to
+  // the nearer, then to the lower sample index. Errors: kInvalidArgument
+  // when `best` is null or the query is not finite (*best is left alone).
+  //
+  // Thread-safe: const, no shared mutable state; call it from any number of
+  // threads at once. Allocation: the neighbour list lives on the stack, but
+  // FLANN 1.9.2's KDTreeSingleIndex::findNeighbors makes one std::vector of
+  // 4 floats per tree search (its per-dimension bound; 16 bytes, served by
+  // the thread's malloc cache), i.e. one small heap allocation per call, two
+  // when the search crosses the +-pi facing seam. Nothing else allocates.
+  Status find(const ParamQuery& query, ParamMatch* best) const;
+
+  // Up to `out.size()` nearest qualifying samples, nearest first (ties to the
+  // lower sample index); *count gets how many (min(out.size(), size())).
+  // `out` may be larger than k; an empty `out` gives *count = 0. Each match
+  // carries its score as in find(). Same errors, thread-safety and
+  // allocation as find(); kInvalidArgument also when `count` is null.
+  Status nearest(const ParamQuery& query, std::span<ParamMatch> out, int* count) const;
+
+  // The same answer as find() by scanning every tree point (the k nearest by
+  // a full scan, then the same choice): for tests and benchmarks. Same
+  // errors; no allocation.
+  Status find_brute_force(const ParamQuery& query, ParamMatch* best) const;
+
+  // The normalized key of an outcome (see the top of this file); the facing
+  // component is wrapped into [-pi, pi] / facing_unit, the others are clamped
+  // to +-1e6 units so that distances stay finite for any finite query.
+  void key_of(const Outcome& o, float out[4]) const;
+
+  ~ParamIndex();
+
+ private:
+  ParamIndex() = default;
+  // Distance^2 between two keys with the wrapped facing term.
+  float key_distance_sq(const float a[4], const float b[4]) const;
+  std::shared_ptr<const MotionAsset> asset_;
+  ParamIndexOptions options_;
+  std::vector<int> ids_;       // sample index of each tree point
+  std::vector<float> points_;  // ids_.size() * 4 keys (row-major); FLANN points into it
+  std::vector<float> quality_term_;  // quality_weight * (1 - q) of each tree point
+  float facing_period_ = 0.0f;  // 2 pi / facing_unit: the key's facing period
+  float facing_lo_ = 0.0f;      // smallest and largest facing key of the points
+  float facing_hi_ = 0.0f;
+  struct Tree;                 // FLANN, kept out of the header
+  std::unique_ptr<Tree> tree_;
+};
+
+}  // namespace gait

@@ -1,0 +1,308 @@
+#include "gait/runtime/param_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numbers>
+#include <string>
+
+// FLANN stays in this file (the header only forward-declares Tree).
+#include <flann/algorithms/dist.h>
+#include <flann/algorithms/kdtree_single_index.h>
+
+// FLANN 1.9.2's headers carry index save/load code that calls liblz4, and the
+// virtual saveIndex()/loadIndex() of every index class are instantiated with
+// its vtable, but Debian's CMake target flann::flann_cpp does not link liblz4
+// (flann.pc does: "Requires: hdf5 liblz4"; upstream flann-lib/flann#384).
+// We never save or load a FLANN index, so the references are made weak: the
+// link works without liblz4 and uses it when the build links it. Once
+// sdk/CMakeLists.txt links lz4 to gait_runtime this block can go.
+#pragma weak LZ4_resetStreamHC
+#pragma weak LZ4_compress_HC_continue
+#pragma weak LZ4_setStreamDecode
+#pragma weak LZ4_decompress_safe
+#pragma weak LZ4_decompress_safe_continue
+
+namespace gait {
+
+// Why a single exact k-d tree (KDTreeSingleIndex) and not FLANN's randomized
+// forest (KDTreeIndex): measured on 74,100 default-grid outcomes, 4-D, k = 8
+// (tests/bench/param_index_bench.cpp and a scratch comparison), the single
+// tree is exact and the fastest; the randomized trees at checks 32..512
+// returned the true nearest neighbour for only 20..85% of queries, were not
+// faster, and allocate a heap the size of the data set per query
+// (KDTreeIndex::getNeighbors). Its "unlimited checks" mode is not exact
+// either (searchLevelExact over-estimates the bound when a dimension is split
+// twice). A 4-D key is where a single kd-tree is at its best.
+//
+// flann::Index<L2<float>> with KDTreeSingleIndexParams builds exactly this
+// class behind a virtual pointer, but offers only knnSearch(), which fills a
+// KNNResultSet (a std::vector) per call; holding the class directly lets
+// find() pass its own fixed-capacity result set on the stack.
+//
+// Leaf size: 16 points per leaf measured ~15% faster than FLANN's default 10
+// and no slower than 32 near the data (see the benchmark).
+constexpr int kLeafMaxSize = 16;
+
+struct ParamIndex::Tree {
+  using Index = flann::KDTreeSingleIndex<flann::L2<float>>;
+  Index index;
+  Tree(float* points, size_t count)
+      : index(flann::Matrix<float>(points, count, 4), flann::KDTreeSingleIndexParams(kLeafMaxSize)) {
+    index.buildIndex();
+  }
+};
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Largest magnitude of a key component (units): far beyond any real outcome
+// (1e6 * 0.25 m/s), small enough that 4 * (2 * kKeyLimit)^2 is finite.
+constexpr float kKeyLimit = 1e6f;
+
+// The k nearest tree points of one query, kept sorted by (squared distance,
+// point index) in caller storage (ParamMatch::sample holds the tree point
+// index and ::distance the squared distance until the caller converts them).
+// Distances are recomputed with ParamIndex's own wrapped key distance, so the
+// tree search and the brute-force scan rank by the same numbers, and a point
+// reached by both searches (either side of the facing seam) counts once.
+template <class DistanceFn>
+class NearestSet final : public flann::ResultSet<float> {
+ public:
+  NearestSet(ParamMatch* storage, int capacity, const DistanceFn& distance)
+      : entries_(storage), capacity_(capacity), distance_(distance) {}
+
+  bool full() const override { return count_ == capacity_; }
+  int count() const { return count_; }
+
+  // FLANN only adds a point whose distance is below worstDist(); for a point
+  // at the same distance as the current worst but with a lower index (which
+  // the brute-force scan would keep), report a bound just above the worst.
+  float worstDist() const override {
+    if (!full()) return std::numeric_limits<float>::max();
+    return std::nextafter(entries_[capacity_ - 1].distance,
+                          std::numeric_limits<float>::infinity());
+  }
+
+  void addPoint(float /*flann_distance*/, size_t index) override {
+    const float d = distance_(index);
+    const int id = static_cast<int>(index);
+    if (full() && !less(d, id, entries_[capacity_ - 1])) return;
+    if (dedupe_)
+      for (int i = 0; i < count_; ++i)
+        if (entries_[i].sample == id) return;  // the same point, the same distance
+    int i = full() ? capacity_ - 1 : count_++;
+    for (; i > 0 && less(d, id, entries_[i - 1]); --i) entries_[i] = entries_[i - 1];
+    entries_[i].sample = id;
+    entries_[i].distance = d;
+  }
+
+  // Set before a second search of the same query (across the facing seam).
+  void set_dedupe(bool on) { dedupe_ = on; }
+
+ private:
+  static bool less(float d, int id, const ParamMatch& e) {
+    return d < e.distance || (d == e.distance && id < e.sample);
+  }
+  ParamMatch* entries_;
+  int capacity_;
+  int count_ = 0;
+  bool dedupe_ = false;
+  const DistanceFn& distance_;
+};
+
+bool finite_outcome(const Outcome& o) {
+  return std::isfinite(o.speed_along) && std::isfinite(o.speed_across) &&
+         std::isfinite(o.turn_rate) && std::isfinite(o.facing_offset);
+}
+
+Status out_of_range(const char* field, const std::string& expected, float value) {
+  return {StatusCode::kOutOfRange, std::string("ParamIndexOptions.") + field + " must be " +
+                                       expected + ", got " + std::to_string(value)};
+}
+
+Status validate(const ParamIndexOptions& o) {
+  if (!(o.min_quality >= 0.0f && o.min_quality <= 1.0f))
+    return out_of_range("min_quality", "in [0, 1]", o.min_quality);
+  if (o.k < 1 || o.k > ParamIndex::kMaxNeighbours)
+    return {StatusCode::kOutOfRange, "ParamIndexOptions.k must be in 1.." +
+                                         std::to_string(ParamIndex::kMaxNeighbours) +
+                                         ", got " + std::to_string(o.k)};
+  if (!(std::isfinite(o.quality_weight) && o.quality_weight >= 0.0f))
+    return out_of_range("quality_weight", "finite and >= 0", o.quality_weight);
+  if (!(std::isfinite(o.speed_unit) && o.speed_unit > 0.0f))
+    return out_of_range("speed_unit", "finite and > 0 (m/s)", o.speed_unit);
+  if (!(std::isfinite(o.turn_rate_unit) && o.turn_rate_unit > 0.0f))
+    return out_of_range("turn_rate_unit", "finite and > 0 (rad/s)", o.turn_rate_unit);
+  if (!(std::isfinite(o.facing_unit) && o.facing_unit > 0.0f))
+    return out_of_range("facing_unit", "finite and > 0 (rad)", o.facing_unit);
+  return Status::Ok();
+}
+
+}  // namespace
+
+ParamIndex::~ParamIndex() = default;
+
+void ParamIndex::key_of(const Outcome& o, float out[4]) const {
+  // Clamped so that squared distances stay finite for any finite query (a
+  // desired 1e30 m/s would overflow to inf and FLANN would accept no point).
+  auto clamp = [](float x) { return std::clamp(x, -kKeyLimit, kKeyLimit); };
+  out[0] = clamp(o.speed_along / options_.speed_unit);
+  out[1] = clamp(o.speed_across / options_.speed_unit);
+  out[2] = clamp(o.turn_rate / options_.turn_rate_unit);
+  // remainder() maps any angle into [-pi, pi] (in double, so 2 pi is exact
+  // enough that a facing of pi and -pi land a rounding error apart).
+  out[3] = static_cast<float>(std::remainder(static_cast<double>(o.facing_offset), kTwoPi) /
+                              options_.facing_unit);
+}
+
+float ParamIndex::key_distance_sq(const float a[4], const float b[4]) const {
+  const float d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+  // Both facing keys are in [-P/2, P/2] (P = facing_period_), so the raw
+  // difference is in [0, P] and the wrapped one is the smaller way round.
+  float d3 = std::fabs(a[3] - b[3]);
+  d3 = std::min(d3, std::fabs(facing_period_ - d3));
+  return d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
+}
+
+Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
+    std::shared_ptr<const MotionAsset> asset, const ParamIndexOptions& options) {
+  if (!asset) return Status{StatusCode::kInvalidArgument, "ParamIndex::build: the asset is null"};
+  GAIT_RETURN_IF_ERROR(validate(options));
+  std::shared_ptr<ParamIndex> p(new ParamIndex());
+  p->asset_ = std::move(asset);
+  p->options_ = options;
+  p->facing_period_ = static_cast<float>(kTwoPi / options.facing_unit);
+  const std::span<const QualitySample> samples = p->asset_->samples();
+  int valid = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const QualitySample& s = samples[i];
+    valid += s.valid();
+    // MotionAsset::create rejects non-finite samples; checked again because
+    // a NaN key would poison the tree.
+    if (!s.valid() || !(s.quality >= options.min_quality) || !finite_outcome(s.outcome)) continue;
+    p->ids_.push_back(static_cast<int>(i));
+  }
+  if (p->ids_.empty())
+    return Status{StatusCode::kNotFound,
+                  "ParamIndex::build: no quality sample qualifies: the asset has " +
+                      std::to_string(samples.size()) + " samples, " + std::to_string(valid) +
+                      " valid, none of them with quality >= min_quality " +
+                      std::to_string(options.min_quality)};
+  const size_t n = p->ids_.size();
+  p->points_.resize(n * 4);
+  p->quality_term_.resize(n);
+  p->facing_lo_ = std::numeric_limits<float>::max();
+  p->facing_hi_ = std::numeric_limits<float>::lowest();
+  for (size_t i = 0; i < n; ++i) {
+    const QualitySample& s = samples[static_cast<size_t>(p->ids_[i])];
+    float* key = &p->points_[i * 4];
+    p->key_of(s.outcome, key);
+    p->facing_lo_ = std::min(p->facing_lo_, key[3]);
+    p->facing_hi_ = std::max(p->facing_hi_, key[3]);
+    p->quality_term_[i] = options.quality_weight * (1.0f - s.quality);
+  }
+  try {
+    p->tree_ = std::make_unique<Tree>(p->points_.data(), n);
+  } catch (const std::exception& e) {
+    return Status{StatusCode::kInternal,
+                  std::string("ParamIndex::build: FLANN failed to build the tree: ") + e.what()};
+  }
+  return std::shared_ptr<const ParamIndex>(std::move(p));
+}
+
+namespace {
+
+// Converts the raw entries of a NearestSet (tree point index, squared
+// distance) into matches (sample index, distance, score).
+void finish(std::span<ParamMatch> entries, const std::vector<int>& ids,
+            const std::vector<float>& quality_term) {
+  for (ParamMatch& m : entries) {
+    const size_t point = static_cast<size_t>(m.sample);
+    m.distance = std::sqrt(m.distance);
+    m.score = m.distance + quality_term[point];
+    m.sample = ids[point];
+  }
+}
+
+// The lowest score; ties to the nearer, then to the lower sample index.
+ParamMatch best_of(std::span<const ParamMatch> matches) {
+  ParamMatch best = matches[0];
+  for (const ParamMatch& m : matches.subspan(1))
+    if (m.score < best.score ||
+        (m.score == best.score &&
+         (m.distance < best.distance || (m.distance == best.distance && m.sample < best.sample))))
+      best = m;
+  return best;
+}
+
+}  // namespace
+
+Status ParamIndex::nearest(const ParamQuery& query, std::span<ParamMatch> out,
+                           int* count) const {
+  if (!count) return {StatusCode::kInvalidArgument, "ParamIndex::nearest: count is null"};
+  if (!finite_outcome(query.desired))
+    return {StatusCode::kInvalidArgument,
+            "ParamIndex: the desired outcome has a non-finite value"};
+  *count = 0;
+  const int capacity = static_cast<int>(std::min(out.size(), ids_.size()));
+  if (capacity == 0) return Status::Ok();
+  float key[4];
+  key_of(query.desired, key);
+  auto distance = [&](size_t i) { return key_distance_sq(key, &points_[i * 4]); };
+  NearestSet set(out.data(), capacity, distance);
+  try {
+    // FLANN's checks/eps are ignored by the single-tree search (always exact).
+    const flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true);
+    tree_->index.findNeighbors(set, key, params);
+    // Across the seam: the same query with its facing moved by one period
+    // finds the points that are near the other way round. Needed only when
+    // the nearest possible point that way could beat the worst kept so far.
+    float mirrored[4] = {key[0], key[1], key[2],
+                         key[3] >= 0.0f ? key[3] - facing_period_ : key[3] + facing_period_};
+    const float gap = mirrored[3] < facing_lo_   ? facing_lo_ - mirrored[3]
+                      : mirrored[3] > facing_hi_ ? mirrored[3] - facing_hi_
+                                                 : 0.0f;
+    if (gap * gap <= set.worstDist()) {
+      set.set_dedupe(true);
+      tree_->index.findNeighbors(set, mirrored, params);
+    }
+  } catch (const std::exception& e) {
+    return {StatusCode::kInternal, std::string("ParamIndex: FLANN search failed: ") + e.what()};
+  }
+  *count = set.count();
+  finish(out.first(static_cast<size_t>(*count)), ids_, quality_term_);
+  return Status::Ok();
+}
+
+Status ParamIndex::find(const ParamQuery& query, ParamMatch* best) const {
+  if (!best) return {StatusCode::kInvalidArgument, "ParamIndex::find: best is null"};
+  ParamMatch buffer[kMaxNeighbours];
+  int count = 0;
+  GAIT_RETURN_IF_ERROR(
+      nearest(query, std::span<ParamMatch>(buffer, static_cast<size_t>(options_.k)), &count));
+  if (count == 0) return {StatusCode::kInternal, "ParamIndex::find: the tree returned nothing"};
+  *best = best_of(std::span<const ParamMatch>(buffer, static_cast<size_t>(count)));
+  return Status::Ok();
+}
+
+Status ParamIndex::find_brute_force(const ParamQuery& query, ParamMatch* best) const {
+  if (!best) return {StatusCode::kInvalidArgument, "ParamIndex::find_brute_force: best is null"};
+  if (!finite_outcome(query.desired))
+    return {StatusCode::kInvalidArgument,
+            "ParamIndex::find_brute_force: the desired outcome has a non-finite value"};
+  float key[4];
+  key_of(query.desired, key);
+  auto distance = [&](size_t i) { return key_distance_sq(key, &points_[i * 4]); };
+  ParamMatch buffer[kMaxNeighbours];
+  const int capacity = std::min(options_.k, size());
+  NearestSet set(buffer, capacity, distance);
+  for (size_t i = 0; i < ids_.size(); ++i) set.addPoint(0.0f, i);
+  const int count = set.count();
+  finish(std::span<ParamMatch>(buffer, static_cast<size_t>(count)), ids_, quality_term_);
+  *best = best_of(std::span<const ParamMatch>(buffer, static_cast<size_t>(count)));
+  return Status::Ok();
+}
+
+}  // namespace gait
