@@ -15,6 +15,7 @@ option(GAIT_BUILD_TESTS "Build the tests" ON)
 option(GAIT_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(GAIT_BUILD_SAMPLES "Build the samples (the window sample needs GLFW and Dear ImGui)" ON)
 option(GAIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAIT_BUILD_FUZZERS "Build the fuzz harnesses (libFuzzer with clang, corpus replay otherwise) and the error catalogue" OFF)
 
 if(GAIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

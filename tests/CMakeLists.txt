@@ -22,3 +22,7 @@ endif()
 if(GAIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+if(GAIT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
 #include "gait/core/status.h"
@@ -11,6 +12,7 @@
 #include "gait/offline/import.h"
 #include "gait/offline/bake.h"
 #include "gait/offline/leg_map_detect.h"
+#include "gait/offline/path_eval.h"
 #include "gait/offline/quality_report.h"
 
 namespace gait::cli {
@@ -59,6 +61,15 @@ Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions&
                             const std::string& asset_path, const std::string& maps_dir,
                             bool progress);
 std::string bake_json(const BakeOutput& bake, int indent = 2);
+
+// A .gait file is loaded; a clip (or the built-in walker) is analysed and
+// baked with `bake_options`. `character` receives the imported character.
+Result<std::shared_ptr<const MotionAsset>> load_or_bake(const SourceOptions& source,
+                                                        const BakeCliOptions& bake_options,
+                                                        std::optional<Character>* character);
+// Writes a recorded follow as a .glb (with the source's mesh when known).
+Status export_follow_motion(const MotionAsset& asset, const std::optional<Character>& source,
+                            const FollowRecord& record, const std::string& path);
 
 // Prints "gait: <status>" to stderr and returns the process exit code.
 int fail(const Status& status);

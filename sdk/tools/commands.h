@@ -9,6 +9,8 @@ namespace gait::cli {
 void add_analyze(CLI::App& app, int* exit_code);
 void add_export(CLI::App& app, int* exit_code);
 void add_bake(CLI::App& app, int* exit_code);
+void add_follow(CLI::App& app, int* exit_code);
+void add_suite(CLI::App& app, int* exit_code);
 void add_demo(CLI::App& app, int* exit_code);
 
 }  // namespace gait::cli

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   gait::cli::add_analyze(app, &exit_code);
   gait::cli::add_export(app, &exit_code);
   gait::cli::add_bake(app, &exit_code);
+  gait::cli::add_follow(app, &exit_code);
+  gait::cli::add_suite(app, &exit_code);
   gait::cli::add_demo(app, &exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;

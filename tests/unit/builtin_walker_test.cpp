@@ -74,7 +74,8 @@ struct Measured {
         for (size_t v = 0; v < m.positions.size(); ++v) {
           const int j = m.joints[v][0];
           if (j != side[k].foot && j != side[k].toe) continue;
-          const Vec3 bone_local = Vec3(m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
+          const Vec3 bone_local =
+              Vec3(m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
           const float y = transform_point(w[j], bone_local).y;
           low = std::min(low, y);
           // Behind or ahead of the ankle, in the rest pose.
@@ -94,7 +95,9 @@ struct Measured {
     }
   }
 
-  bool contact(int k, int i) const { return lowest[k][((i % n) + n) % n] < kContactHeight; }
+  bool contact(int k, int i) const {
+    return lowest[k][((i % n) + n) % n] < kContactHeight;
+  }
 
   // First frame of contact of foot k (contact now, none the frame before).
   int strike(int k) const {
@@ -123,8 +126,10 @@ struct Measured {
     for (int i = 0; i < n; ++i)
       for (int s = 0; s < sub; ++s) {
         const float f = (s + 0.5f) / sub;
-        const float l = lowest[0][i] + (lowest[0][(i + 1) % n] - lowest[0][i]) * f;
-        const float r = lowest[1][i] + (lowest[1][(i + 1) % n] - lowest[1][i]) * f;
+        const float l =
+            lowest[0][i] + (lowest[0][(i + 1) % n] - lowest[0][i]) * f;
+        const float r =
+            lowest[1][i] + (lowest[1][(i + 1) % n] - lowest[1][i]) * f;
         if (l < kContactHeight && r < kContactHeight) both += 1.0 / sub;
       }
     return both / n;
@@ -143,7 +148,8 @@ struct Measured {
   std::vector<int> mid_stance(int k) const {
     std::vector<int> out;
     for (int i = 0; i < n; ++i)
-      if (flat[k][i] && lowest[1 - k][i] > 2.0f * kContactHeight) out.push_back(i);
+      if (flat[k][i] && lowest[1 - k][i] > 2.0f * kContactHeight)
+        out.push_back(i);
     return out;
   }
 };
@@ -153,8 +159,12 @@ const Measured& walker() {
   return m;
 }
 
-float max_of(const std::vector<float>& v) { return *std::max_element(v.begin(), v.end()); }
-float min_of(const std::vector<float>& v) { return *std::min_element(v.begin(), v.end()); }
+float max_of(const std::vector<float>& v) {
+  return *std::max_element(v.begin(), v.end());
+}
+float min_of(const std::vector<float>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
 
 // Values of v over [from, from + count) frames, wrapping around the cycle.
 std::vector<float> window(const std::vector<float>& v, int from, int count) {
@@ -199,9 +209,10 @@ TEST(BuiltinWalker, SkeletonValidatesAndLegMapIsDetected) {
   EXPECT_EQ(legs->leg(Side::kLeft).upper, c.skeleton.find("LeftUpLeg"));
   EXPECT_EQ(legs->leg(Side::kLeft).toe, c.skeleton.find("LeftToeBase"));
   EXPECT_EQ(legs->leg(Side::kRight).foot, c.skeleton.find("RightFoot"));
-  for (const char* name : {"Spine", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm",
-                           "LeftForeArm", "LeftHand", "RightShoulder", "RightArm",
-                           "RightForeArm", "RightHand"})
+  for (const char* name :
+       {"Spine", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm",
+        "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm",
+        "RightHand"})
     EXPECT_NE(c.skeleton.find(name), kNoJoint) << name;
 }
 
@@ -235,7 +246,8 @@ TEST(BuiltinWalker, ClipIsOneCycleOf37FramesAt30Fps) {
   EXPECT_EQ(c.clip.joint_count, c.skeleton.joint_count());
   for (const Transform& t : c.clip.locals) {
     ASSERT_TRUE(is_finite(t.translation));
-    ASSERT_NEAR(glm::length(Vec4(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w)),
+    ASSERT_NEAR(glm::length(Vec4(t.rotation.x, t.rotation.y, t.rotation.z,
+                                 t.rotation.w)),
                 1.0f, 1e-5f);
   }
   // No duplicated last frame: the last frame is not the first one again.
@@ -250,14 +262,18 @@ TEST(BuiltinWalker, JointAnglesFollowClinicalGaitData) {
     SCOPED_TRACE(k == 0 ? "left" : "right");
     const int hs = w.strike(k);
     ASSERT_GE(hs, 0);
-    auto frames = [&](double fraction) { return static_cast<int>(std::lround(fraction * n)); };
+    auto frames = [&](double fraction) {
+      return static_cast<int>(std::lround(fraction * n));
+    };
     // Hip: ~+30 flexion at heel strike, ~-10 extension late in stance.
     EXPECT_NEAR(w.hip[k][hs], 30.0f, 5.0f);
     EXPECT_GE(max_of(w.hip[k]), 25.0f);
     EXPECT_LE(max_of(w.hip[k]), 35.0f);
-    const float hip_min = min_of(window(w.hip[k], hs + frames(0.3), frames(0.4)));
+    const float hip_min =
+        min_of(window(w.hip[k], hs + frames(0.3), frames(0.4)));
     EXPECT_NEAR(hip_min, -10.0f, 5.0f);
-    EXPECT_NEAR(min_of(w.hip[k]), hip_min, 1e-4f);  // the extension is in late stance
+    EXPECT_NEAR(min_of(w.hip[k]), hip_min,
+                1e-4f);  // the extension is in late stance
     // Knee: ~5 at heel strike, 15-20 in loading response, 0-5 in mid stance,
     // 60-65 peak in swing.
     EXPECT_NEAR(w.knee[k][hs], 5.0f, 5.0f);
@@ -275,9 +291,11 @@ TEST(BuiltinWalker, JointAnglesFollowClinicalGaitData) {
     const float after_strike = min_of(window(w.ankle[k], hs, frames(0.15)));
     EXPECT_GE(after_strike, -7.0f - 5.0f);
     EXPECT_LE(after_strike, -5.0f + 5.0f);
-    const float late_stance = max_of(window(w.ankle[k], hs + frames(0.2), frames(0.35)));
+    const float late_stance =
+        max_of(window(w.ankle[k], hs + frames(0.2), frames(0.35)));
     EXPECT_NEAR(late_stance, 10.0f, 5.0f);
-    const float toe_off = min_of(window(w.ankle[k], hs + frames(0.5), frames(0.25)));
+    const float toe_off =
+        min_of(window(w.ankle[k], hs + frames(0.5), frames(0.25)));
     EXPECT_GE(toe_off, -20.0f - 5.0f);
     EXPECT_LE(toe_off, -15.0f + 5.0f);
   }
@@ -295,35 +313,47 @@ TEST(BuiltinWalker, RightLegIsTheLeftHalfACycleLater) {
 }
 
 TEST(BuiltinWalker, CycleLoopsSeamlessly) {
+  // The would-be frame N (one cycle after frame 0) is extrapolated from the
+  // end of the same cycle sampled 10x denser (370 frames at 300 fps), where a
+  // quadratic extrapolation is accurate; it must match frame 0.
+  WalkerOptions o;
+  o.frames = 370;
+  o.fps = 300.0f;
+  const Measured dense(o);
   const Measured& w = walker();
-  const Clip& clip = w.c.clip;
-  const int n = w.n;
-  // Predicts frame i from the three before it (quadratic in rotation vectors
-  // about frame i-1) and returns the angle to the actual frame (deg).
-  auto prediction_error = [&](int joint, int i) {
-    auto q = [&](int f) { return clip.frame(((f % n) + n) % n)[joint].rotation; };
-    const Quat base = q(i - 1);
-    const Vec3 r2 = log_map(glm::inverse(base) * q(i - 2));
-    const Vec3 r3 = log_map(glm::inverse(base) * q(i - 3));
-    const Vec3 predicted = -3.0f * r2 + r3;
-    return deg(glm::length(log_map(glm::inverse(base) * q(i)) - predicted));
-  };
+  const Clip& clip = dense.c.clip;
+  const int n = dense.n;
   for (int j = 0; j < clip.joint_count; ++j) {
-    SCOPED_TRACE(w.c.skeleton.names[j]);
-    float interior = 0.0f;
-    for (int i = 3; i < n; ++i) interior = std::max(interior, prediction_error(j, i));
-    const float seam = std::max({prediction_error(j, 0), prediction_error(j, 1),
-                                 prediction_error(j, 2)});
-    EXPECT_LT(seam, 1.0f);
-    // Nothing special happens at the seam.
-    EXPECT_LE(seam, interior + 0.05f);
+    SCOPED_TRACE(dense.c.skeleton.names[j]);
+    const Quat base = clip.frame(n - 1)[j].rotation;
+    const Vec3 r2 = log_map(glm::inverse(base) * clip.frame(n - 2)[j].rotation);
+    const Vec3 r3 = log_map(glm::inverse(base) * clip.frame(n - 3)[j].rotation);
+    const Vec3 predicted = -3.0f * r2 + r3;  // rotation vector about frame n-1
+    const Vec3 first =
+        log_map(glm::inverse(base) * w.c.clip.frame(0)[j].rotation);
+    EXPECT_LT(deg(glm::length(first - predicted)), 1.0f);
+    // The dense clip samples the same cycle: every 10th frame is a frame of
+    // the default clip.
+    for (int i = 0; i < w.n; ++i) {
+      const Quat a = clip.frame(10 * i)[j].rotation,
+                 b = w.c.clip.frame(i)[j].rotation;
+      ASSERT_LT(deg(glm::length(log_map(glm::inverse(a) * b))), 0.1f) << i;
+    }
   }
   // Root: one stride along +Z per cycle, no lateral drift, same height.
-  const Vec3 d = w.hips_after_cycle() - w.hips(0);
+  const Vec3 d = dense.hips_after_cycle() - dense.hips(0);
   EXPECT_GE(d.z, 1.2f);
   EXPECT_LE(d.z, 1.8f);
   EXPECT_LT(std::abs(d.x), 0.02f);
   EXPECT_LT(std::abs(d.y), 0.005f);
+  EXPECT_NEAR(d.z, w.stride(), 0.01f);
+  // No duplicated last frame: the hips' step across the seam of the default
+  // clip is in line with the steps on either side of it.
+  const float seam = w.hips(0).z + w.stride() - w.hips(w.n - 1).z;
+  const float before = w.hips(w.n - 1).z - w.hips(w.n - 2).z;
+  const float after = w.hips(1).z - w.hips(0).z;
+  EXPECT_GT(seam, 0.7f * std::min(before, after));
+  EXPECT_LT(seam, 1.3f * std::max(before, after));
 }
 
 TEST(BuiltinWalker, WalksAtAHumanSpeed) {
@@ -384,7 +414,8 @@ TEST(BuiltinWalker, SwingFootClearsTheGround) {
     float clearance = std::numeric_limits<float>::max();
     for (int i = 0; i < w.n; ++i) {
       bool near_contact = false;
-      for (int d = -3; d <= 3; ++d) near_contact = near_contact || w.contact(k, i + d);
+      for (int d = -3; d <= 3; ++d)
+        near_contact = near_contact || w.contact(k, i + d);
       if (!near_contact) clearance = std::min(clearance, w.lowest[k][i]);
     }
     EXPECT_GT(clearance, 0.01f) << (k == 0 ? "left" : "right");
@@ -398,7 +429,8 @@ TEST(BuiltinWalker, PelvisMovesLikeAHumans) {
     const Quat q = w.c.clip.frame(i)[0].rotation;
     y.push_back(w.hips(i).y);
     yaw.push_back(deg(yaw_of(q)));
-    obliquity.push_back(deg(std::asin((q * Vec3(1, 0, 0)).y)));  // +: left side up
+    obliquity.push_back(
+        deg(std::asin((q * Vec3(1, 0, 0)).y)));  // +: left side up
   }
   const float travel = max_of(y) - min_of(y);
   EXPECT_GE(travel, 0.03f);
@@ -415,7 +447,8 @@ TEST(BuiltinWalker, PelvisMovesLikeAHumans) {
   // The thorax counter-rotates against the pelvis.
   const int spine1 = w.c.skeleton.find("Spine1");
   std::vector<float> thorax;
-  for (int i = 0; i < w.n; ++i) thorax.push_back(deg(yaw_of(w.world[i][spine1].rotation)));
+  for (int i = 0; i < w.n; ++i)
+    thorax.push_back(deg(yaw_of(w.world[i][spine1].rotation)));
   EXPECT_LT(correlation(yaw, thorax), -0.9f);
 }
 
@@ -442,7 +475,8 @@ TEST(BuiltinWalker, MeshIsSkinnable) {
   EXPECT_EQ(m.normals.size(), nv);
   EXPECT_EQ(m.joints.size(), nv);
   EXPECT_EQ(m.weights.size(), nv);
-  ASSERT_EQ(m.inverse_bind.size(), static_cast<size_t>(c.skeleton.joint_count()));
+  ASSERT_EQ(m.inverse_bind.size(),
+            static_cast<size_t>(c.skeleton.joint_count()));
   ASSERT_EQ(m.indices.size() % 3, 0u);
   EXPECT_GT(m.indices.size() / 3, 1000u);
   EXPECT_LT(m.indices.size() / 3, 20000u);
@@ -462,13 +496,14 @@ TEST(BuiltinWalker, MeshIsSkinnable) {
     ASSERT_NEAR(glm::length(m.normals[v]), 1.0f, 1e-4f);
   }
   // The body parts carry skin.
-  for (const char* name : {"Hips", "Head", "LeftForeArm", "RightHand", "LeftLeg",
-                           "RightFoot", "LeftToeBase"})
+  for (const char* name : {"Hips", "Head", "LeftForeArm", "RightHand",
+                           "LeftLeg", "RightFoot", "LeftToeBase"})
     EXPECT_TRUE(used[c.skeleton.find(name)]) << name;
   // Triangles wind counter-clockwise seen from the side the normals face.
   size_t wrong = 0;
   for (size_t t = 0; t < m.indices.size(); t += 3) {
-    const Vec3 &a = m.positions[m.indices[t]], &b = m.positions[m.indices[t + 1]],
+    const Vec3 &a = m.positions[m.indices[t]],
+               &b = m.positions[m.indices[t + 1]],
                &d = m.positions[m.indices[t + 2]];
     const Vec3 face = glm::cross(b - a, d - a);
     const Vec3 n = m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] +
@@ -488,7 +523,8 @@ TEST(BuiltinWalker, SkinningTheRestPoseReturnsTheBindPositions) {
     Vec4 p(0.0f);
     for (int k = 0; k < 4; ++k) {
       const int j = m.joints[v][k];
-      p += m.weights[v][k] * (rest[j] * m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
+      p += m.weights[v][k] *
+           (rest[j] * m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
     }
     worst = std::max(worst, glm::length(Vec3(p) - m.positions[v]));
   }
@@ -514,7 +550,8 @@ TEST(BuiltinWalkerOptions, HeightScalesLengthsAndSpeed) {
   const float ratio = 1.5f / 1.75f;
   EXPECT_NEAR(small.stride() / walker().stride(), ratio, 0.01f);
   const Skeleton& s = small.c.skeleton;
-  EXPECT_NEAR(glm::length(s.rest[s.find("LeftLeg")].translation), 0.45f * ratio, 0.005f);
+  EXPECT_NEAR(glm::length(s.rest[s.find("LeftLeg")].translation), 0.45f * ratio,
+              0.005f);
   for (int i = 0; i < small.n; ++i)
     EXPECT_GE(std::min(small.lowest[0][i], small.lowest[1][i]), -0.002f);
 }
@@ -549,7 +586,8 @@ TEST(BuiltinWalkerOptions, MoreFramesSampleTheSameCycle) {
   // Even frames are the default walker's frames.
   for (int i = 0; i < walker().n; ++i) {
     EXPECT_NEAR(fine.knee[0][2 * i], walker().knee[0][i], 0.05f) << i;
-    EXPECT_NEAR(glm::length(fine.hips(2 * i) - walker().hips(i)), 0.0f, 0.005f) << i;
+    EXPECT_NEAR(glm::length(fine.hips(2 * i) - walker().hips(i)), 0.0f, 0.005f)
+        << i;
   }
 }
 
@@ -621,7 +659,8 @@ TEST(BuiltinWalkerOptions, InvalidFieldsFallBackToDefaults) {
   WalkerOptions kept;
   kept.stride_scale = 1.1f;
   const Character expected = make_builtin_walker(kept);
-  EXPECT_EQ(c.clip.locals.back().translation, expected.clip.locals.back().translation);
+  EXPECT_EQ(c.clip.locals.back().translation,
+            expected.clip.locals.back().translation);
 }
 
 }  // namespace

@@ -535,7 +535,7 @@ TEST(GltfMalformed, WrongAccessorTypeIsParseError) {
 }
 
 TEST(GltfMalformed, NonFiniteKeyTimeIsParseError) {
-  // Times [0, +inf]: 0x7f800000 little-endian is "AACAfw==" after four zero bytes.
+  // Times [0, +inf]: bytes 00 00 00 00 00 00 80 7f (0x7f800000 is +inf).
   const std::string doc =
       one_joint_doc(R"([{"input": 0, "output": 0}])",
                     R"([{"sampler": 0, "target": {"node": 0, "path": "scale"}}])", "AAAAAAAAgH8=");

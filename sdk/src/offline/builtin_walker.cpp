@@ -167,25 +167,25 @@ constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
 // normal-cadence data and Perry's phase descriptions. The keys were tuned so
 // that, on this skeleton, the two feet meet the ground together in double
 // support (small push-off corrections), the swing foot clears the ground by
-// ~1.7 cm and the stride comes out ~1.42 m.
+// ~1.7 cm and the stride comes out ~1.44 m.
 // Hip flexion (+) of the thigh relative to the pelvis: ~32 at heel strike,
 // ~-12 (extension) late in stance, 34 peak late in swing. The pelvis' anterior
 // tilt (kPelvisTilt) makes the thigh +21 .. -23 deg against the vertical.
 const PeriodicSpline& hip_curve() {
   static const PeriodicSpline s{
-      {0.00, 32.0}, {0.06, 31.0}, {0.12, 28.0}, {0.20, 20.0}, {0.30, 9.5},
+      {0.00, 32.0}, {0.06, 31.0}, {0.12, 28.0},  {0.20, 20.0},  {0.30, 9.5},
       {0.40, -1.0}, {0.47, -8.5}, {0.52, -12.5}, {0.57, -10.0}, {0.62, -1.5},
-      {0.70, 12.0}, {0.78, 25.0}, {0.86, 32.5}, {0.92, 34.0}};
+      {0.70, 12.0}, {0.78, 25.0}, {0.86, 32.5},  {0.92, 34.0}};
   return s;
 }
 // Knee flexion (+): 4 at heel strike, ~18 loading response, ~5 late in mid
 // stance, ~32 at toe-off, ~62 peak in swing.
 const PeriodicSpline& knee_curve() {
   static const PeriodicSpline s{
-      {0.00, 4.0},  {0.06, 11.0}, {0.13, 17.5}, {0.22, 14.0}, {0.30, 9.0},
-      {0.38, 5.5},  {0.46, 4.5},  {0.51, 9.0},  {0.56, 19.0}, {0.62, 34.0},
-      {0.66, 47.0}, {0.715, 61.0}, {0.77, 60.0}, {0.83, 45.0}, {0.90, 19.0},
-      {0.95, 5.0}};
+      {0.00, 4.0},  {0.06, 11.0}, {0.13, 17.5},  {0.22, 14.0}, {0.30, 9.0},
+      {0.38, 5.5},  {0.46, 4.5},  {0.51, 6.5},   {0.56, 13.0}, {0.59, 23.0},
+      {0.62, 35.0}, {0.66, 47.0}, {0.715, 61.0}, {0.77, 60.0}, {0.83, 45.0},
+      {0.90, 19.0}, {0.95, 5.0}};
   return s;
 }
 // Ankle dorsiflexion (+) / plantarflexion (-): 0 at heel strike, ~-6 after
@@ -194,8 +194,8 @@ const PeriodicSpline& knee_curve() {
 // keeps the sole flat (see WalkModel::angles), within ~4 deg of these keys.
 const PeriodicSpline& ankle_curve() {
   static const PeriodicSpline s{
-      {0.00, 0.0},  {0.07, -6.0}, {0.15, -1.0}, {0.25, 4.0},  {0.35, 7.5},
-      {0.45, 11.0}, {0.51, 9.5},  {0.56, 2.0},  {0.62, -17.0}, {0.66, -16.0},
+      {0.00, 0.0},  {0.07, -6.0}, {0.15, -1.0}, {0.25, 4.0},   {0.35, 7.5},
+      {0.45, 11.0}, {0.51, 7.5},  {0.56, -0.5}, {0.62, -16.0}, {0.66, -16.5},
       {0.72, -6.0}, {0.80, 5.5},  {0.86, 6.0},  {0.93, 2.5}};
   return s;
 }
@@ -203,23 +203,25 @@ const PeriodicSpline& ankle_curve() {
 // loading response; the second half mirrors the first.
 const PeriodicSpline& obliquity_curve() {
   static const PeriodicSpline s{
-      {0.00, 0.0}, {0.12, 5.0}, {0.22, 2.5}, {0.32, 0.8}, {0.40, 0.2},
+      {0.00, 0.0}, {0.12, 5.0},  {0.22, 2.5},  {0.32, 0.8},  {0.40, 0.2},
       {0.50, 0.0}, {0.62, -5.0}, {0.72, -2.5}, {0.82, -0.8}, {0.90, -0.2}};
   return s;
 }
 
-constexpr double kPelvisTilt = 11.0;    // anterior pelvic tilt (deg), constant
-constexpr double kPelvisYaw = 4.0;      // +-deg, left hip forward at left strike
-constexpr double kTrunkLean = 3.0;      // forward lean of the thorax (deg)
-constexpr double kTrunkCounter = 0.6;   // thorax yaw = -0.6 * pelvis yaw
-constexpr double kAdductionMean = 2.0;  // leg adduction (deg): feet ~12 cm apart
-constexpr double kAdductionSwing = 1.5; // more in mid stance: the pelvis sways
-constexpr double kShoulderMean = -3.0;  // shoulder flexion (deg) mean, amplitude
+constexpr double kPelvisTilt = 11.0;   // anterior pelvic tilt (deg), constant
+constexpr double kPelvisYaw = 4.0;     // +-deg, left hip forward at left strike
+constexpr double kTrunkLean = 3.0;     // forward lean of the thorax (deg)
+constexpr double kTrunkCounter = 0.6;  // thorax yaw = -0.6 * pelvis yaw
+constexpr double kAdductionMean =
+    2.0;  // leg adduction (deg): feet ~12 cm apart
+constexpr double kAdductionSwing = 1.5;  // more in mid stance: the pelvis sways
+constexpr double kShoulderMean =
+    -3.0;  // shoulder flexion (deg) mean, amplitude
 constexpr double kShoulderAmp = 15.0;
-constexpr double kElbowMean = 18.0;     // elbow flexion (deg)
+constexpr double kElbowMean = 18.0;  // elbow flexion (deg)
 constexpr double kElbowAmp = 8.0;
-constexpr double kArmAbduction = 7.0;   // keeps the hands clear of the hips
-constexpr double kHipMid = 11.0;        // mid-range of the hip curve (deg)
+constexpr double kArmAbduction = 7.0;  // keeps the hands clear of the hips
+constexpr double kHipMid = 11.0;       // mid-range of the hip curve (deg)
 
 Quat axis_angle(double deg, const Vec3& axis) {
   return glm::angleAxis(static_cast<float>(deg * kDeg), axis);
@@ -254,6 +256,7 @@ struct CapsuleSpec {
   float blend;       // half-width of the blend zone around a (m)
 };
 
+// clang-format off
 const std::vector<CapsuleSpec>& capsule_specs() {
   const Vec3 x(1, 0, 0), z(0, 0, 1);
   static const std::vector<CapsuleSpec> kSpecs = {
@@ -275,6 +278,7 @@ const std::vector<CapsuleSpec>& capsule_specs() {
   };
   return kSpecs;
 }
+// clang-format on
 
 int mirror_joint(int j) {
   if (j >= kLeftShoulder && j <= kLeftHand) return j + 4;
@@ -292,12 +296,14 @@ std::vector<CapsuleSpec> all_capsules(float k) {
   std::vector<CapsuleSpec> out;
   for (const CapsuleSpec& c : capsule_specs()) {
     CapsuleSpec s = c;
-    s.a *= k, s.b *= k, s.ru *= k, s.rv *= k, s.cap0 *= k, s.cap1 *= k, s.blend *= k;
+    s.a *= k, s.b *= k, s.ru *= k, s.rv *= k, s.cap0 *= k, s.cap1 *= k,
+        s.blend *= k;
     out.push_back(s);
     if (is_left(c.joint)) {
       CapsuleSpec m = s;
       m.joint = mirror_joint(c.joint);
-      m.blend_parent = c.blend_parent == kNoJoint ? kNoJoint : mirror_joint(c.blend_parent);
+      m.blend_parent =
+          c.blend_parent == kNoJoint ? kNoJoint : mirror_joint(c.blend_parent);
       m.a.x = -m.a.x, m.b.x = -m.b.x, m.hint_u.x = -m.hint_u.x;
       out.push_back(m);
     }
@@ -328,10 +334,10 @@ struct Ring {
   int part;  // 0: cap at a, 1: cylinder, 2: cap at b
 };
 
-constexpr int kCapRings = 5;      // per cap, pole excluded
-constexpr int kCylinderRings = 6; // intervals along the cylinder
-constexpr int kSegments = 16;     // around; a multiple of 4, so the bottom
-                                  // meridian (phi = 270 deg) is a vertex line
+constexpr int kCapRings = 5;       // per cap, pole excluded
+constexpr int kCylinderRings = 6;  // intervals along the cylinder
+constexpr int kSegments = 16;      // around; a multiple of 4, so the bottom
+                                   // meridian (phi = 270 deg) is a vertex line
 
 std::vector<Ring> rings_of(const CapsuleSpec& c, float length) {
   std::vector<Ring> r;
@@ -368,7 +374,8 @@ SurfacePoint surface(const CapsuleSpec& c, const CapsuleFrame& f,
   const float ru = c.ru * scale, rv = c.rv * scale;
   SurfacePoint p;
   p.h = ring.h;
-  p.position = c.a + f.axis * ring.h + ring.rho * (ru * cp * f.u + rv * sp * f.v);
+  p.position =
+      c.a + f.axis * ring.h + ring.rho * (ru * cp * f.u + rv * sp * f.v);
   Vec3 n;
   if (ring.part == 1) {
     n = (cp / ru) * f.u + (sp / rv) * f.v - f.axis * (g / scale);
@@ -376,7 +383,8 @@ SurfacePoint surface(const CapsuleSpec& c, const CapsuleFrame& f,
     // Ellipsoidal cap with semi-axes (ru, rv, cap length).
     const float cap = ring.part == 0 ? c.cap0 : c.cap1;
     const float dh = ring.part == 0 ? ring.h : ring.h - f.length;
-    n = f.axis * (dh / (cap * cap)) + ring.rho * ((cp / ru) * f.u + (sp / rv) * f.v);
+    n = f.axis * (dh / (cap * cap)) +
+        ring.rho * ((cp / ru) * f.u + (sp / rv) * f.v);
   }
   p.normal = glm::normalize(n);
   return p;
@@ -394,7 +402,8 @@ struct ContactPoint {
   Vec3 local;  // in the bone's frame
 };
 
-std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k, Side side) {
+std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k,
+                                      Side side) {
   std::vector<Transform> model(skeleton.joint_count());
   local_to_model_unchecked(skeleton.parents, skeleton.rest, model);
   const int foot = side == Side::kLeft ? kLeftFoot : kRightFoot;
@@ -404,8 +413,8 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k, Side si
     const CapsuleFrame f = frame_of(c);
     // The bottom meridian: where the cross-section's v axis points down
     // (mirrored capsules have v flipped).
-    const float phi = static_cast<float>((f.v.y < 0.0f ? 0.5 : 1.5) *
-                                         3.14159265358979323846);
+    const float phi =
+        static_cast<float>((f.v.y < 0.0f ? 0.5 : 1.5) * 3.14159265358979323846);
     for (const Ring& ring : rings_of(c, f.length)) {
       const SurfacePoint p = surface(c, f, ring, phi);
       // Rest rotations are the identity: the bone frame is a translation.
@@ -422,13 +431,13 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k, Side si
 // Phase (of a leg's own cycle) of the opposite heel strike and of toe-off:
 // the leg's pre-swing, the second double support.
 constexpr double kOppositeStrike = 0.50;
-constexpr double kToeOff = 0.615;
+constexpr double kToeOff = 0.605;
 // Push-off: between these phases the trailing leg's ankle and knee are
 // corrected (smallest change) so its toes stay on the ground with the leading
 // foot; the correction fades in and out at both ends. Prescribed curves alone
 // leave the two feet up to ~2 cm apart in height here.
-constexpr double kPushOffIn0 = 0.44, kPushOffIn1 = 0.53;
-constexpr double kPushOffOut0 = 0.58, kPushOffOut1 = 0.63;
+constexpr double kPushOffIn0 = 0.44, kPushOffPull0 = 0.46;
+constexpr double kPushOffOut0 = 0.565, kPushOffOut1 = 0.615;
 // Foot flat from loading response to heel rise (phases of the leg's cycle).
 constexpr double kFootFlat0 = 0.06, kFootFlat1 = 0.12;
 constexpr double kHeelRise0 = 0.28, kHeelRise1 = 0.38;
@@ -436,6 +445,7 @@ constexpr double kHeelRise0 = 0.28, kHeelRise1 = 0.38;
 // little in swing (extensor tone), which helps the toe clearance.
 constexpr double kToeRelaxStart = 0.64, kToeRelaxLength = 0.14;
 constexpr double kSwingToeLift = 20.0;  // deg, peak at mid swing
+constexpr double kToeSoftness = 1.5;    // deg
 
 double smooth01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -469,12 +479,15 @@ class WalkModel {
 
   const Skeleton& skeleton() const { return skeleton_; }
 
-  static double pelvis_yaw(double t) { return -kPelvisYaw * std::cos(kTwoPi * t); }
+  static double pelvis_yaw(double t) {
+    return -kPelvisYaw * std::cos(kTwoPi * t);
+  }
 
   // Pelvis world orientation at phase t (left heel strike at 0).
   static Quat pelvis(double t) {
     return yaw_deg(pelvis_yaw(t)) * roll_deg(obliquity_curve()(t)) *
-           axis_angle(kPelvisTilt, Vec3(1, 0, 0));  // anterior tilt: top forward
+           axis_angle(kPelvisTilt,
+                      Vec3(1, 0, 0));  // anterior tilt: top forward
   }
 
   LegAngles angles(double t) const {
@@ -485,10 +498,12 @@ class WalkModel {
     // Mid stance: the ankle takes whatever keeps the sole flat on the ground
     // (foot pitch 0), so the planted foot neither rocks nor slides; this stays
     // within a few degrees of the clinical curve.
-    const double flat = smooth01((t - kFootFlat0) / (kFootFlat1 - kFootFlat0)) *
-                        (1.0 - smooth01((t - kHeelRise0) / (kHeelRise1 - kHeelRise0)));
+    const double flat =
+        smooth01((t - kFootFlat0) / (kFootFlat1 - kFootFlat0)) *
+        (1.0 - smooth01((t - kHeelRise0) / (kHeelRise1 - kHeelRise0)));
     a.ankle += flat * (a.knee - a.hip + kPelvisTilt - a.ankle);
-    a.adduction = kAdductionMean + kAdductionSwing * std::cos(kTwoPi * (t - 0.25));
+    a.adduction =
+        kAdductionMean + kAdductionSwing * std::cos(kTwoPi * (t - 0.25));
     return a;
   }
 
@@ -500,29 +515,38 @@ class WalkModel {
     const double foot_pitch = thigh_pitch - a.knee + a.ankle;  // toe up (+)
     LegTargets l;
     // Adduction brings the left foot toward the midline (-X): about -Z.
-    l.thigh = axis_angle(a.adduction, Vec3(0, 0, -1)) * swing_forward(thigh_pitch);
+    l.thigh =
+        axis_angle(a.adduction, Vec3(0, 0, -1)) * swing_forward(thigh_pitch);
     l.shank = l.thigh * swing_backward(a.knee);
     // The sole stays level across (no roll): the subtalar joint takes the
     // adduction.
     l.foot = swing_forward(foot_pitch);
-    double toe = std::max(0.0, -foot_pitch);  // toes flat while the heel is up
+    // Toes flat while the heel is up: about max(0, -foot_pitch), rounded
+    // (softplus, ~1 deg at a level sole) so the toe angle has no kink.
+    const double x = -foot_pitch / kToeSoftness;
+    double toe = kToeSoftness * (x > 20.0 ? x : std::log1p(std::exp(x)));
     if (t > kToeRelaxStart)
-      toe *= 0.5 + 0.5 * std::cos(3.14159265358979323846 *
-                                  std::min(1.0, (t - kToeRelaxStart) / kToeRelaxLength));
+      toe *=
+          0.5 +
+          0.5 * std::cos(3.14159265358979323846 *
+                         std::min(1.0, (t - kToeRelaxStart) / kToeRelaxLength));
     if (t > kToeOff) {
-      const double s = std::sin(3.14159265358979323846 * (t - kToeOff) / (1.0 - kToeOff));
+      const double s =
+          std::sin(3.14159265358979323846 * (t - kToeOff) / (1.0 - kToeOff));
       toe += kSwingToeLift * s * s;
     }
     l.toe = l.foot * swing_forward(toe);
     return l;
   }
 
-  LegChain chain(Side side, const Quat& pelvis_w, const LegAngles& a, double t) const {
+  LegChain chain(Side side, const Quat& pelvis_w, const LegAngles& a,
+                 double t) const {
     LegChain c;
     c.r = left_targets(a, t);
     const int up = side == Side::kLeft ? kLeftUpLeg : kRightUpLeg;
     if (side == Side::kRight)
-      c.r = {mirror(c.r.thigh), mirror(c.r.shank), mirror(c.r.foot), mirror(c.r.toe)};
+      c.r = {mirror(c.r.thigh), mirror(c.r.shank), mirror(c.r.foot),
+             mirror(c.r.toe)};
     c.hip = pelvis_w * skeleton_.rest[up].translation;
     c.knee = c.hip + c.r.thigh * skeleton_.rest[up + 1].translation;
     c.ankle = c.knee + c.r.shank * skeleton_.rest[up + 2].translation;
@@ -558,12 +582,17 @@ class WalkModel {
       const double p = phase[s];
       const double fade_out =
           1.0 - smooth01((p - kPushOffOut0) / (kPushOffOut1 - kPushOffOut0));
-      // Keeping the toes down (the leading foot is lower) fades in early;
-      // pulling the body down onto a leading foot still in the air only from
-      // the opposite heel strike on, so the heel lands when it reaches the
-      // ground. Both are 0 when the feet are level: the switch is smooth.
-      const double w_keep = smooth01((p - kPushOffIn0) / (kOppositeStrike - kPushOffIn0)) * fade_out;
-      const double w_pull = smooth01((p - kOppositeStrike) / (kPushOffIn1 - kOppositeStrike)) * fade_out;
+      // Keeping the toes down (when the leading foot is lower) fades in from
+      // kPushOffIn0, pulling the body down onto a leading foot still in the
+      // air from kPushOffPull0; both are full by the opposite heel strike, so
+      // the switch between them (where the feet are level and the correction
+      // is 0) is smooth in value and rate.
+      const double w_keep =
+          smooth01((p - kPushOffIn0) / (kOppositeStrike - kPushOffIn0)) *
+          fade_out;
+      const double w_pull =
+          smooth01((p - kPushOffPull0) / (kOppositeStrike - kPushOffPull0)) *
+          fade_out;
       if (w_keep <= 0.0) continue;
       const Side side = static_cast<Side>(s), other = static_cast<Side>(1 - s);
       const float ground = lowest(other, out[1 - s]).second;
@@ -573,7 +602,8 @@ class WalkModel {
         LegAngles b = a[s];
         b.ankle += da;
         b.knee += dk;
-        return static_cast<double>(lowest(side, chain(side, pelvis_w, b, p)).second);
+        return static_cast<double>(
+            lowest(side, chain(side, pelvis_w, b, p)).second);
       };
       double da = 0.0, dk = 0.0;
       for (int it = 0; it < 10; ++it) {
@@ -602,7 +632,8 @@ class WalkModel {
     const double ds = kToeOff - kOppositeStrike;
     if (t < ds) return static_cast<float>(smooth01(t / ds));
     if (t < kOppositeStrike) return 1.0f;
-    if (t < kToeOff) return static_cast<float>(1.0 - smooth01((t - kOppositeStrike) / ds));
+    if (t < kToeOff)
+      return static_cast<float>(1.0 - smooth01((t - kOppositeStrike) / ds));
     return 0.0f;
   }
 
@@ -613,7 +644,8 @@ class WalkModel {
     const double shoulder = kShoulderMean - kShoulderAmp * c;
     const double elbow = kElbowMean - kElbowAmp * c;
     // Abduction of the left arm moves the hand toward +X: about +Z.
-    return {roll_deg(kArmAbduction) * swing_forward(shoulder), swing_forward(elbow)};
+    return {roll_deg(kArmAbduction) * swing_forward(shoulder),
+            swing_forward(elbow)};
   }
 
   // Local transforms at phase t; translations are the rest offsets (the
@@ -670,8 +702,8 @@ class WalkModel {
 // ---------------------------------------------------------------------------
 
 // Substeps per frame for integrating the root; even, so that half a cycle is
-// a whole number of substeps and the two halves mirror exactly (no lateral
-// drift per cycle).
+// a whole number of substeps and the two halves mirror each other (no lateral
+// drift per cycle, up to rounding).
 constexpr int kSubsteps = 8;
 
 // Hips translation for each frame: horizontal velocity = minus the velocity,
@@ -688,7 +720,8 @@ std::vector<Vec3> solve_root(const WalkModel& model, int frames) {
     const double t = static_cast<double>(m) / m_count;
     const auto l = model.lowest(Side::kLeft, cur[0]);
     const auto r = model.lowest(Side::kRight, cur[1]);
-    if (m % kSubsteps == 0) hips.emplace_back(xz.x, -std::min(l.second, r.second), xz.y);
+    if (m % kSubsteps == 0)
+      hips.emplace_back(xz.x, -std::min(l.second, r.second), xz.y);
     model.legs(static_cast<double>(m + 1) / m_count, next);
     const float w = WalkModel::left_support(t + 0.5 / m_count);
     const Vec3 dl = model.sole_point(Side::kLeft, next[0], l.first) -
@@ -708,7 +741,8 @@ SkinnedMesh make_mesh(const Skeleton& skeleton, float k) {
   mesh.base_color = Vec4(0.5f, 0.5f, 0.5f, 1.0f);  // mid-grey
   std::vector<Transform> model(skeleton.joint_count());
   local_to_model_unchecked(skeleton.parents, skeleton.rest, model);
-  for (const Transform& m : model) mesh.inverse_bind.push_back(glm::inverse(to_mat4(m)));
+  for (const Transform& m : model)
+    mesh.inverse_bind.push_back(glm::inverse(to_mat4(m)));
 
   const double two_pi = kTwoPi;
   for (const CapsuleSpec& c : all_capsules(k)) {
@@ -738,7 +772,8 @@ SkinnedMesh make_mesh(const Skeleton& skeleton, float k) {
     auto add_triangle = [&](uint32_t i0, uint32_t i1, uint32_t i2) {
       // Wind counter-clockwise seen from outside (the normals' side).
       const Vec3& p0 = mesh.positions[i0];
-      const Vec3 face = glm::cross(mesh.positions[i1] - p0, mesh.positions[i2] - p0);
+      const Vec3 face =
+          glm::cross(mesh.positions[i1] - p0, mesh.positions[i2] - p0);
       const Vec3 n = mesh.normals[i0] + mesh.normals[i1] + mesh.normals[i2];
       if (glm::dot(face, n) < 0.0f) std::swap(i1, i2);
       mesh.indices.insert(mesh.indices.end(), {i0, i1, i2});
@@ -747,7 +782,8 @@ SkinnedMesh make_mesh(const Skeleton& skeleton, float k) {
       const bool pole0 = rings[r].rho == 0.0f, pole1 = rings[r + 1].rho == 0.0f;
       for (int s = 0; s < kSegments; ++s) {
         if (!pole0) add_triangle(vid(r, s), vid(r, s + 1), vid(r + 1, s));
-        if (!pole1) add_triangle(vid(r, s + 1), vid(r + 1, s + 1), vid(r + 1, s));
+        if (!pole1)
+          add_triangle(vid(r, s + 1), vid(r + 1, s + 1), vid(r + 1, s));
       }
     }
   }
@@ -759,13 +795,16 @@ SkinnedMesh make_mesh(const Skeleton& skeleton, float k) {
 Status WalkerOptions::validate() const {
   if (frames < 8 || frames > 1000)
     return {StatusCode::kOutOfRange,
-            "WalkerOptions.frames must be in [8, 1000], got " + std::to_string(frames)};
+            "WalkerOptions.frames must be in [8, 1000], got " +
+                std::to_string(frames)};
   if (!(fps > 0.0f && fps <= 1000.0f))
-    return {StatusCode::kOutOfRange,
-            "WalkerOptions.fps must be in (0, 1000], got " + std::to_string(fps)};
+    return {
+        StatusCode::kOutOfRange,
+        "WalkerOptions.fps must be in (0, 1000], got " + std::to_string(fps)};
   if (!(height >= 0.5f && height <= 2.5f))
     return {StatusCode::kOutOfRange,
-            "WalkerOptions.height must be in [0.5, 2.5] m, got " + std::to_string(height)};
+            "WalkerOptions.height must be in [0.5, 2.5] m, got " +
+                std::to_string(height)};
   if (!(stride_scale >= 0.5f && stride_scale <= 1.5f))
     return {StatusCode::kOutOfRange,
             "WalkerOptions.stride_scale must be in [0.5, 1.5], got " +

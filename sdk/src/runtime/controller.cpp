@@ -142,7 +142,9 @@ void Controller::update_target(Vec2 velocity, float heading) {
     turn_rate = std::clamp(settings_.turn_gain * err, -settings_.max_turn_rate,
                            settings_.max_turn_rate);
   } else {
-    speed = 0.0f;
+    // Stopping: finish the step with the parameters it has.
+    target_ = params_;
+    return;
   }
   want.speed_along = speed * std::cos(facing);
   want.speed_across = -speed * std::sin(facing);
@@ -198,7 +200,21 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     params_.turn = 0.0f;
     return;
   }
-  update_target(velocity, heading);
+  if (settings_.mode == ControllerMode::kBaselineB0) {
+    // B0: play the cycle faster or slower and yaw the root toward the travel
+    // direction; the stride, turn and facing stay those of the source.
+    const float travel = std::atan2(velocity.x, velocity.y);
+    const float err = wrap_angle(travel - path_.heading);
+    if (state_ == LocomotionState::kWalking)
+      path_.heading = wrap_angle(path_.heading + std::clamp(settings_.turn_gain * err,
+                                                            -settings_.max_turn_rate,
+                                                            settings_.max_turn_rate) * h);
+    const float sp = state_ == LocomotionState::kWalking ? speed : 0.0f;
+    target_ = {0.0f, 1.0f, 0.0f, std::clamp(sp / std::max(v0_, 1e-3f), 0.2f, 3.0f)};
+    quality_ = 0.0f;
+  } else {
+    update_target(velocity, heading);
+  }
   // Smooth and rate-limit toward the target.
   const float alpha = 1.0f - std::exp(-h / settings_.smoothing_time);
   params_.stride = approach(params_.stride, target_.stride, alpha, settings_.stride_rate * h);
@@ -307,6 +323,18 @@ void Controller::compute_pose() {
                           ? glm::conjugate(model_[l.foot].rotation) *
                                 (model_[g.tip].translation - model_[l.foot].translation)
                           : Vec3(0.0f);
+  }
+  if (settings_.mode != ControllerMode::kGait) {
+    // Baselines: the feet are whatever the (deformed) animation does.
+    for (int s = 0; s < kSideCount; ++s) {
+      const LegJoints& l = c.legs.legs[s];
+      FootState& fs = feet_[s];
+      fs.phase = in[s].phase.phase;
+      fs.locked = false;
+      fs.ankle_position = transform_point(root_, model_[l.foot].translation);
+      fs.ik_residual = 0.0f;
+    }
+    return;
   }
   const QualitySettings& set = asset_->settings();
   const float max_drop = set.max_pelvis_drop * (asset_->leg(Side::kLeft).upper_length +

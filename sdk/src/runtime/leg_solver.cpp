@@ -9,6 +9,10 @@
 namespace gait {
 namespace {
 
+// Fraction of Departing during which the toe stays locked before the foot
+// blends back into the animation.
+constexpr float kDepartHold = 0.5f;
+
 float smoothstep(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
   return x * x * (3.0f - 2.0f * x);
@@ -76,7 +80,8 @@ FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
       const Quat pivot_rot = glm::normalize(lock.rotation * rise);
       const Vec3 toe = lock.position + lock.rotation * tip_local;
       const Vec3 pivot_pos = toe - pivot_rot * tip_local;
-      const float w = smoothstep(ph.progress);
+      // Keep the toe down for most of Departing; rejoin FK as it lifts off.
+      const float w = smoothstep((ph.progress - kDepartHold) / (1.0f - kDepartHold));
       return {pivot_pos + (fk.position - pivot_pos) * w, nlerp(pivot_rot, fk.rotation, w)};
     }
   }
@@ -149,32 +154,27 @@ Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
 
 Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                    float soft_start, float max_drop, const Vec3& forward, LegRepair* out) {
-  auto goal_of = [&](int s) {
-    return foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
-                       in[s].fk_source_rotation, in[s].lock, in[s].tip_local);
-  };
+  // Goals come from the animation as it stands on the ground: a drop of the
+  // pelvis lowers the body, not where the feet should be.
+  for (int s = 0; s < kSideCount; ++s)
+    out->goal[s] = foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
+                               in[s].fk_source_rotation, in[s].lock, in[s].tip_local);
   float drop = 0.0f;
-  // Blended goals move with the body, so the drop is refined a few times.
-  for (int iter = 0; max_drop > 0.0f && iter < 4; ++iter) {
-    float more = 0.0f;
+  if (max_drop > 0.0f) {
     for (int s = 0; s < kSideCount; ++s)
-      more = std::max(more, pelvis_drop_needed(fk[s].upper.translation, goal_of(s).position,
+      drop = std::max(drop, pelvis_drop_needed(fk[s].upper.translation, out->goal[s].position,
                                                soft_reach(fk[s], soft_start)));
-    more = std::min(more, max_drop - drop);
-    if (more <= 1e-6f) break;
-    drop += more;
+    drop = std::min(drop, max_drop);
     for (int s = 0; s < kSideCount; ++s) {
-      fk[s].upper.translation.y -= more;
-      fk[s].lower.translation.y -= more;
-      fk[s].foot.translation.y -= more;
-      fk[s].tip.y -= more;
+      fk[s].upper.translation.y -= drop;
+      fk[s].lower.translation.y -= drop;
+      fk[s].foot.translation.y -= drop;
+      fk[s].tip.y -= drop;
     }
   }
   out->pelvis_drop = drop;
-  for (int s = 0; s < kSideCount; ++s) {
-    out->goal[s] = goal_of(s);
+  for (int s = 0; s < kSideCount; ++s)
     GAIT_RETURN_IF_ERROR(solve_leg(fk[s], out->goal[s], soft_start, forward, &out->leg[s]));
-  }
   return Status::Ok();
 }
 

@@ -10,16 +10,18 @@
 namespace gait {
 
 struct WalkerOptions {
-  int frames = 37;            // one cycle, like the paper's clip; [8, 1000]
-  float fps = 30.0f;          // 37 frames at 30 fps = 1.23 s, a slow walk
-                              // (~98 steps/min); (0, 1000]
-  float height = 1.75f;       // standing height (m); [0.5, 2.5]. Every length
-                              // and the speed scale with it, angles do not.
-  float stride_scale = 1.0f;  // scales the step length (tests only); [0.5, 1.5].
-                              // Scales the hip flexion/extension swing about
-                              // its mid-range; the root motion is still derived
-                              // from the kinematics, so the feet stay planted
-                              // and the stride changes roughly in proportion.
+  // One cycle, like the paper's clip; [8, 1000].
+  int frames = 37;
+  // 37 frames at 30 fps = 1.23 s, a slow walk (~98 steps/min); (0, 1000].
+  float fps = 30.0f;
+  // Standing height (m); [0.5, 2.5]. Every length and the speed scale with
+  // it, the angles do not.
+  float height = 1.75f;
+  // Scales the step length (tests only); [0.5, 1.5]. It scales the hip's
+  // flexion/extension swing about its mid-range; the root motion is still
+  // derived from the kinematics, so the feet stay planted and the stride
+  // changes roughly in proportion (0.8: 1.19 m, 1.2: 1.68 m).
+  float stride_scale = 1.0f;
 
   // Each field within its documented range; the message names the field, the
   // range and the value found.
@@ -36,10 +38,14 @@ struct WalkerOptions {
 //   ankle and 0.025 m above the sole, heel 0.06 m behind the ankle.
 // - clip "walk": `frames` frames at `fps`, one cycle with no duplicated last
 //   frame (frame `frames` would be frame 0 moved by one stride along +Z).
-//   Frame 0 is the left heel strike. Hips carry the world motion (Y up,
-//   walking along +Z, the feet on y = 0).
+//   Frame i is phase i / frames of the cycle; phase 0 is the left heel strike,
+//   the right one is at 0.5. The hips carry the world motion (Y up, walking
+//   along +Z from x = z = 0, the lowest sole point on y = 0), derived from
+//   the leg kinematics so the stance foot does not slide. With the defaults:
+//   stride ~1.44 m, ~1.17 m/s, stance ~61% per foot, double support ~22%.
 // - mesh: one capsule per bone, each vertex bound to its bone (limbs blend with
-//   the parent bone near the proximal joint), mid-grey, ~11k triangles.
+//   the parent bone near the proximal joint; feet and toes are rigid),
+//   mid-grey, ~10k triangles; inverse bind = inverse rest model transforms.
 // name "builtin_walker", source "<builtin>", clip_name "walk". Deterministic.
 // Invalid option fields (see WalkerOptions::validate) are replaced by their
 // defaults; use try_make_builtin_walker() to get the error instead.

@@ -19,7 +19,16 @@
 
 namespace gait {
 
+// How the controller moves the character. The baselines exist to measure
+// Gait against what engines do by default (DESIGN.md, Measures).
+enum class ControllerMode {
+  kGait,        // nearest valid deformation + per-phase foot locking + IK
+  kBaselineB0,  // playback-rate speed change + yaw steering, no foot repair
+  kBaselineB1,  // the paper's deformations without foot locking (FK feet)
+};
+
 struct ControllerSettings {
+  ControllerMode mode = ControllerMode::kGait;
   // Cap on the desired speed (m/s); 0 = whatever the valid region allows.
   float max_speed = 0.0f;
   // Path steering: desired turn rate = turn_gain * heading error (1/s),

@@ -1,0 +1,650 @@
+/*
+ * gait.h — the C API of Gait, a steerable, foot-locked locomotion controller
+ * built from one walk cycle.
+ *
+ * C99; compiles as C and as C++. Link libgait_c.so (exports only gait_
+ * symbols) or the static libgait_c.a (which also needs -lflann_cpp
+ * -ltinygltf -lstdc++ -lm -lpthread). Guide: docs/c-api.md.
+ *
+ * Conventions (the same as the C++ SDK): metres, seconds, radians; Y up,
+ * right-handed; the ground is y = 0 and a point on it is (x, z); a yaw turns
+ * about +Y and a yaw of 0 faces +Z. Quaternions are (x, y, z, w).
+ *
+ * Objects. Three opaque handles, each made by a create call and released by
+ * its destroy call:
+ *   gait_asset          an immutable baked motion (the analysed walk cycle,
+ *                       its quality samples and the search index over them);
+ *                       made by gait_asset_load() or gait_asset_bake().
+ *   gait_controller     one walking character, made from an asset.
+ *   gait_path_follower  turns waypoints or a target into the velocity and
+ *                       heading a controller is ticked with.
+ *
+ * Descriptions. Every create call takes a `*_desc` struct whose first field
+ * is `struct_size`: 0 or sizeof(the struct). A zero-initialized desc means
+ * "all defaults" (each field says what its zero means). Output structs that
+ * may grow (gait_asset_info, gait_controller_state) have the same field and
+ * the same rule.
+ *
+ * Results. Every call returns a gait_result (except gait_get_version() and
+ * gait_result_string()). The last parameter `err` of most calls is an
+ * optional gait_error: a caller-owned buffer that receives the detailed
+ * message (file, field, value). There is no global "last error". A failing
+ * call changes nothing: outputs are written only on GAIT_RESULT_OK, except
+ * that GAIT_RESULT_BUFFER_TOO_SMALL writes the needed count.
+ *
+ * Ownership. The caller owns every buffer it passes in; Gait never keeps a
+ * pointer to one after a call returns. Pointers Gait returns (joint names,
+ * gait_controller_get_asset) stay valid while the asset lives.
+ *
+ * Threads. An asset is immutable: any number of threads may call the
+ * gait_asset_* queries and create and tick controllers of one asset at the
+ * same time. A controller or a path follower is used by one thread at a time
+ * (different ones on different threads at once is fine). Callbacks
+ * (allocator, logger) run on the thread of the call that triggered them, so
+ * when an asset's controllers run on several threads they must be
+ * thread-safe.
+ */
+#ifndef GAIT_H_
+#define GAIT_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* ---- version ------------------------------------------------------------ */
+
+#define GAIT_VERSION_MAJOR 0
+#define GAIT_VERSION_MINOR 1
+#define GAIT_VERSION_PATCH 0
+#define GAIT_MAKE_VERSION(major, minor, patch) \
+  ((((uint32_t)(major)) << 16) | (((uint32_t)(minor)) << 8) | ((uint32_t)(patch)))
+#define GAIT_VERSION GAIT_MAKE_VERSION(GAIT_VERSION_MAJOR, GAIT_VERSION_MINOR, GAIT_VERSION_PATCH)
+#define GAIT_VERSION_STRING "0.1.0"
+
+/* ---- export macro ------------------------------------------------------- */
+
+#if defined(_WIN32)
+#if defined(GAIT_C_BUILDING_SHARED)
+#define GAIT_API __declspec(dllexport)
+#elif defined(GAIT_C_SHARED)
+#define GAIT_API __declspec(dllimport)
+#else
+#define GAIT_API
+#endif
+#elif defined(__GNUC__) || defined(__clang__)
+#define GAIT_API __attribute__((visibility("default")))
+#else
+#define GAIT_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- results and errors ------------------------------------------------- */
+
+typedef enum gait_result {
+  GAIT_RESULT_OK = 0,
+  GAIT_RESULT_INVALID_ARGUMENT = 1, /* NULL handle or pointer, bad struct_size, non-finite number */
+  GAIT_RESULT_NOT_FOUND = 2,        /* no such file, joint or clip; no sample qualifies */
+  GAIT_RESULT_PARSE_ERROR = 3,      /* malformed glTF/BVH (the message says where) */
+  GAIT_RESULT_UNSUPPORTED = 4,      /* unknown file type, newer asset format version */
+  GAIT_RESULT_IO_ERROR = 5,         /* the OS refused a read or write */
+  GAIT_RESULT_CORRUPT = 6,          /* a .gait file failed its tag, size, hash or content checks */
+  GAIT_RESULT_OUT_OF_RANGE = 7,     /* a number outside its documented limits */
+  GAIT_RESULT_BUFFER_TOO_SMALL = 8, /* capacity < needed; the needed count was written */
+  GAIT_RESULT_OUT_OF_MEMORY = 9,    /* an allocation failed */
+  GAIT_RESULT_INTERNAL = 10,        /* a bug in Gait; please report it */
+  GAIT_RESULT_FORCE_32 = 0x7fffffff
+} gait_result;
+
+/* A static, NUL-terminated name such as "GAIT_RESULT_NOT_FOUND" followed by a
+ * short description; "unknown gait_result" for a value not listed above. */
+GAIT_API const char* gait_result_string(gait_result result);
+
+/* Packed GAIT_MAKE_VERSION(major, minor, patch) of the library; compare it
+ * with GAIT_VERSION to catch a header/library mismatch. */
+GAIT_API uint32_t gait_get_version(void);
+
+/* Optional detail of a failure, in a caller-owned buffer.
+ *   message           where the text goes (may be NULL: only `result` and
+ *                     `message_length` are written);
+ *   message_capacity  bytes at `message`; the text is truncated to fit (at a
+ *                     UTF-8 character boundary) and always NUL-terminated
+ *                     when the capacity is > 0;
+ *   message_length    out: the full length of the message in bytes, without
+ *                     the NUL (like snprintf), even when it was truncated;
+ *   result            out: the code the call returned.
+ * On success `result` is GAIT_RESULT_OK and the message is "". */
+typedef struct gait_error {
+  char* message;
+  size_t message_capacity;
+  size_t message_length;
+  gait_result result;
+} gait_error;
+
+/* ---- callbacks: allocation and logging ---------------------------------- */
+
+/* Allocation hooks, given per asset, controller or path follower (never
+ * process-wide). Both NULL = malloc/free; exactly one NULL is
+ * GAIT_RESULT_INVALID_ARGUMENT. `alloc` returns memory aligned for any type
+ * (as malloc does) or NULL (the call then fails with
+ * GAIT_RESULT_OUT_OF_MEMORY); `free` never receives NULL.
+ * What goes through them: every allocation the C layer makes for the object
+ * (the handle and its state). The C++ core's own containers (the asset's
+ * samples and search tree, a controller's pose arrays) still use C++
+ * operator new, because the C++ SDK takes no allocator yet. Ticks and
+ * queries allocate nothing through these hooks. `user_data` must stay valid
+ * until the object (and, for an asset, every controller made from it) is
+ * destroyed. */
+typedef struct gait_allocator {
+  void* (*alloc)(size_t size, void* user_data);
+  void (*free)(void* ptr, void* user_data);
+  void* user_data;
+} gait_allocator;
+
+typedef enum gait_log_level {
+  GAIT_LOG_LEVEL_ERROR = 0,   /* a call failed (the message is the gait_error text) */
+  GAIT_LOG_LEVEL_WARNING = 1, /* e.g. a tick's dt was clamped to max_tick */
+  GAIT_LOG_LEVEL_INFO = 2,    /* e.g. what a bake or load produced */
+  GAIT_LOG_LEVEL_FORCE_32 = 0x7fffffff
+} gait_log_level;
+
+/* Log hook, per object. NULL func = no logging. Failures of calls on an
+ * object are logged at ERROR, except GAIT_RESULT_BUFFER_TOO_SMALL and the
+ * GAIT_RESULT_NOT_FOUND answers of the envelope queries, which are answers
+ * rather than errors. `message` is valid only during the call. */
+typedef struct gait_logger {
+  void (*func)(gait_log_level level, const char* message, void* user_data);
+  void* user_data;
+} gait_logger;
+
+/* ---- plain value types (fixed layout; no struct_size) ------------------- */
+
+/* A point or vector on the ground plane: world x and z (m, or m/s). */
+typedef struct gait_vec2 {
+  float x;
+  float z;
+} gait_vec2;
+
+/* Translation (m), rotation quaternion (x, y, z, w), scale; applied T*R*S. */
+typedef struct gait_transform {
+  float translation[3];
+  float rotation[4];
+  float scale[3];
+} gait_transform;
+
+/* A 4x4 matrix, column-major (m[12..14] is the translation), as OpenGL and
+ * glTF store them. */
+typedef struct gait_mat4 {
+  float m[16];
+} gait_mat4;
+
+/* The deformation parameters p of the cycle (DESIGN.md step 4). */
+typedef struct gait_params {
+  float turn;    /* path rotation per cycle (rad); + turns left (about +Y) */
+  float stride;  /* scale of the root displacement (>= 0) */
+  float facing;  /* body yaw offset from the path (rad) */
+  float cadence; /* playback rate; speed = stride * cadence * neutral speed */
+} gait_params;
+
+/* One axis of the parameter box. count 0 = this axis's default (see
+ * gait_param_box); otherwise 1..100000 grid points from min to max
+ * (min <= max, finite; a single point samples min). */
+typedef struct gait_param_axis {
+  float min;
+  float max;
+  int32_t count;
+} gait_param_axis;
+
+/* The box of parameters a bake samples on a grid. Defaults per axis:
+ * turn [-pi, pi] rad x 25, stride [0, 2.5] x 26, facing [-pi, pi] rad x 19,
+ * cadence [0.6, 1.6] x 6. refine_levels: bisection passes near the valid
+ * boundary; 0 = the default (1), negative = none, at most 8. */
+typedef struct gait_param_box {
+  gait_param_axis turn;
+  gait_param_axis stride;
+  gait_param_axis facing;
+  gait_param_axis cadence;
+  int32_t refine_levels;
+} gait_param_box;
+
+/* Options of the search index over the asset's samples. Zero = default. */
+typedef struct gait_index_options {
+  /* The paper's controllable quality: samples below it are never used, nor
+   * are discarded ones. (0, 1]; 0 = the default 0.5. */
+  float min_quality;
+  /* Nearest samples considered per query, 1..64; 0 = the default 8. */
+  int32_t neighbours;
+  /* Among them the lowest distance + quality_weight * (1 - quality) wins.
+   * 0 = the default 0.25; a negative value means exactly 0 (plain nearest). */
+  float quality_weight;
+} gait_index_options;
+
+typedef enum gait_side {
+  GAIT_SIDE_LEFT = 0,
+  GAIT_SIDE_RIGHT = 1,
+  GAIT_SIDE_FORCE_32 = 0x7fffffff
+} gait_side;
+
+/* Joint indices of the hips and, per side (gait_side), the leg chain.
+ * toe is -1 when the skeleton has no toe joint. */
+typedef struct gait_leg_map {
+  int32_t hips;
+  int32_t upper[2];
+  int32_t lower[2];
+  int32_t foot[2];
+  int32_t toe[2];
+} gait_leg_map;
+
+/* ---- asset -------------------------------------------------------------- */
+
+typedef struct gait_asset gait_asset;
+
+/* Load a baked .gait file (written by gait_asset_save() or `gait bake`). */
+typedef struct gait_asset_load_desc {
+  uint32_t struct_size; /* 0 or sizeof(gait_asset_load_desc) */
+  /* The file, UTF-8. Ignored when `data` is set. */
+  const char* path;
+  /* Or the whole file in memory (header and payload): `size` bytes at
+   * `data`, copied during the call. */
+  const void* data;
+  size_t size;
+  gait_index_options index;
+  gait_allocator allocator;
+  gait_logger logger;
+} gait_asset_load_desc;
+
+typedef enum gait_up_axis {
+  GAIT_UP_AXIS_AUTO = 0, /* BVH: detected from the rest skeleton */
+  GAIT_UP_AXIS_Y = 1,
+  GAIT_UP_AXIS_Z = 2,
+  GAIT_UP_AXIS_FORCE_32 = 0x7fffffff
+} gait_up_axis;
+
+/* Called during a bake with the samples done so far and the current total
+ * (the total grows when refinement starts). Never called concurrently. */
+typedef void (*gait_progress_func)(int32_t done, int32_t total, void* user_data);
+
+/* Import a walk clip, analyse its cycle and bake the quality space. */
+typedef struct gait_asset_bake_desc {
+  uint32_t struct_size; /* 0 or sizeof(gait_asset_bake_desc) */
+  /* A .gltf/.glb or .bvh file (UTF-8); NULL or "" = the built-in walker. */
+  const char* source_path;
+  /* glTF animation name; NULL or "" = the one named Walking or Walk, else the
+   * first. */
+  const char* clip_name;
+  /* BVH metres per file unit; 0 = detected from the leg length. */
+  float bvh_scale;
+  gait_up_axis bvh_up;
+  /* Leg joints when the names are not detected, in the form
+   * "hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]" (any
+   * part may be left out); NULL or "" = detect. */
+  const char* legs;
+  gait_param_box box;
+  /* Worker threads of the bake; 0 = every hardware thread. */
+  int32_t threads;
+  gait_progress_func progress; /* optional */
+  void* progress_user_data;
+  gait_index_options index;
+  gait_allocator allocator;
+  gait_logger logger;
+} gait_asset_bake_desc;
+
+/* Loads a .gait file and builds the search index over the samples that are
+ * valid and have quality >= index.min_quality.
+ * Errors: INVALID_ARGUMENT (NULL desc/out, bad struct_size, neither path nor
+ * data, one allocator hook NULL); NOT_FOUND (no such file, or no sample
+ * qualifies); IO_ERROR; CORRUPT (bad tag, size, hash or content; the message
+ * gives the byte offset and field); UNSUPPORTED (a newer format version);
+ * OUT_OF_RANGE (an index option); OUT_OF_MEMORY. *out is set only on OK. */
+GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asset** out,
+                                     gait_error* err);
+
+/* Imports desc->source_path (or the built-in walker), detects the legs,
+ * analyses the cycle, bakes the box on desc->threads threads and builds the
+ * index. Seconds to minutes: the default box has 74100 samples; a 9x9x5x3 box
+ * takes about a second on two cores. Errors: as gait_asset_load(), plus
+ * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR,
+ * UNSUPPORTED (file type), INVALID_ARGUMENT (a box axis or the legs spec). */
+GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asset** out,
+                                     gait_error* err);
+
+/* Releases the caller's reference. Controllers made from the asset keep it
+ * alive until they are destroyed; the handle itself must not be used after
+ * this call. NULL is a no-op. Always GAIT_RESULT_OK. */
+GAIT_API gait_result gait_asset_destroy(gait_asset* asset);
+
+/* Writes the asset as a .gait file, replacing `path` only by a complete file.
+ * Errors: INVALID_ARGUMENT (NULL), IO_ERROR. */
+GAIT_API gait_result gait_asset_save(const gait_asset* asset, const char* path, gait_error* err);
+
+typedef struct gait_asset_info {
+  uint32_t struct_size; /* in: 0 or sizeof(gait_asset_info) */
+  int32_t joint_count;
+  int32_t frame_count;       /* frames in the cycle */
+  float fps;                 /* frames per second of the cycle */
+  float cycle_duration;      /* s at cadence 1 */
+  float cycle_length;        /* m walked by one neutral cycle */
+  float neutral_speed;       /* m/s of the neutral cycle (stride 1, cadence 1) */
+  int32_t sample_count;      /* quality samples baked */
+  int32_t valid_sample_count;
+  int32_t indexed_sample_count; /* valid and quality >= min_quality */
+  gait_index_options index;  /* the options in effect (defaults filled in) */
+  gait_param_box box;        /* the box the asset was baked with */
+  gait_leg_map legs;
+  /* The tolerances of the envelope queries (see below), derived from the
+   * box's grid spacing at its fastest cadence. */
+  float turn_rate_tolerance; /* rad/s */
+  float speed_tolerance;     /* m/s */
+  float facing_tolerance;    /* rad */
+  float motion_tolerance;    /* normalized key units (gait_asset_check_motion) */
+} gait_asset_info;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad out->struct_size). */
+GAIT_API gait_result gait_asset_get_info(const gait_asset* asset, gait_asset_info* out,
+                                         gait_error* err);
+
+/* *out_name = the joint's NUL-terminated UTF-8 name, owned by the asset.
+ * Errors: INVALID_ARGUMENT (NULL), OUT_OF_RANGE (joint outside
+ * [0, joint_count)). */
+GAIT_API gait_result gait_asset_get_joint_name(const gait_asset* asset, int32_t joint,
+                                               const char** out_name, gait_error* err);
+
+/* *out_joint = the index of the joint with exactly this name.
+ * Errors: INVALID_ARGUMENT (NULL), NOT_FOUND. */
+GAIT_API gait_result gait_asset_find_joint(const gait_asset* asset, const char* name,
+                                           int32_t* out_joint, gait_error* err);
+
+/* Each joint's parent (-1 for a root; parents come before their children).
+ * Writes joint_count entries to `parents` and *out_count = joint_count.
+ * `parents` may be NULL when capacity is 0.
+ * Errors: INVALID_ARGUMENT (NULL asset or out_count, NULL parents with a
+ * capacity > 0, negative capacity), BUFFER_TOO_SMALL (capacity < joint_count:
+ * only *out_count is written). The same rule holds for every
+ * (buffer, capacity, out_count) call below. */
+GAIT_API gait_result gait_asset_get_joint_parents(const gait_asset* asset, int32_t* parents,
+                                                  int32_t capacity, int32_t* out_count,
+                                                  gait_error* err);
+
+/* The rest (bind) pose: each joint's transform relative to its parent. */
+GAIT_API gait_result gait_asset_get_rest_pose(const gait_asset* asset, gait_transform* out,
+                                              int32_t capacity, int32_t* out_count,
+                                              gait_error* err);
+
+/* ---- the valid envelope: what the character can really walk ------------- */
+/* Answers come from the asset's samples that are valid with quality >=
+ * min_quality (the ones controllers use), walking with the body facing the
+ * path ("facing ~0": |facing offset| <= facing_tolerance). A sample's speed
+ * is its ground speed (m/s) and its turn rate the path's (rad/s; + = left).
+ * The tolerances (gait_asset_info) are half a grid step at the box's fastest
+ * cadence, so every value between grid samples has a sample in reach:
+ *   turn_rate_tolerance = 0.5 * turn step * cadence.max / cycle_duration
+ *   speed_tolerance     = 0.5 * stride step * cadence.max * neutral_speed
+ *   facing_tolerance    = min(0.5 * facing step, 0.25 rad)
+ * (each at least 1e-3). The queries are const and thread-safe. */
+
+typedef struct gait_range {
+  float min;
+  float max;
+  int32_t sample_count; /* samples the range was taken from (> 0 on OK) */
+} gait_range;
+
+/* The speeds (m/s) the character walks at, turning at `turn_rate` (rad/s):
+ * min and max ground speed of the samples whose turn rate is within
+ * turn_rate_tolerance of it. Errors: INVALID_ARGUMENT (NULL, non-finite
+ * turn_rate), NOT_FOUND (no such sample: it cannot turn that fast; *out is
+ * then {0, 0, 0}). */
+GAIT_API gait_result gait_asset_speed_range(const gait_asset* asset, float turn_rate,
+                                            gait_range* out, gait_error* err);
+
+/* The turn rates (rad/s; min = fastest right turn, max = fastest left turn)
+ * possible at ground speed `speed` (m/s, within speed_tolerance).
+ * Errors: INVALID_ARGUMENT (NULL, non-finite or negative speed), NOT_FOUND
+ * (no sample at that speed; *out is then {0, 0, 0}). */
+GAIT_API gait_result gait_asset_turn_rate_range(const gait_asset* asset, float speed,
+                                                gait_range* out, gait_error* err);
+
+/* A motion to ask about: travel at `speed` (m/s, >= 0) along a path turning
+ * at `turn_rate` (rad/s), with the body yawed `facing_offset` (rad) from the
+ * direction of travel (0 = walking forward, pi/2 = the path goes to the
+ * body's right, i.e. strafing right). */
+typedef struct gait_motion {
+  float speed;
+  float turn_rate;
+  float facing_offset;
+} gait_motion;
+
+typedef struct gait_motion_check {
+  int32_t valid;        /* 1 when distance <= motion_tolerance */
+  float distance;       /* normalized distance to the nearest qualifying sample */
+  float quality;        /* that sample's quality */
+  gait_motion nearest;  /* that sample's motion: the closest walkable one */
+  int32_t sample;       /* its index among the asset's samples */
+} gait_motion_check;
+
+/* Whether the character can walk `motion`: the nearest qualifying sample in
+ * the index's normalized outcome space (0.25 m/s, 0.5 rad/s and 0.35 rad
+ * count as one unit each; speed is split into along/across the body; facing
+ * is compared as an angle) lies within motion_tolerance = half the diagonal
+ * of one grid cell in those units. Errors: INVALID_ARGUMENT (NULL,
+ * non-finite values, negative speed). */
+GAIT_API gait_result gait_asset_check_motion(const gait_asset* asset, const gait_motion* motion,
+                                             gait_motion_check* out, gait_error* err);
+
+/* ---- controller --------------------------------------------------------- */
+
+typedef struct gait_controller gait_controller;
+
+typedef enum gait_controller_mode {
+  GAIT_CONTROLLER_MODE_GAIT = 0,        /* nearest valid deformation + foot locking + IK */
+  GAIT_CONTROLLER_MODE_BASELINE_B0 = 1, /* playback-rate speed + yaw steering, no foot repair */
+  GAIT_CONTROLLER_MODE_BASELINE_B1 = 2, /* the deformations without foot locking */
+  GAIT_CONTROLLER_MODE_FORCE_32 = 0x7fffffff
+} gait_controller_mode;
+
+/* Every float: 0 = the default given; otherwise finite and > 0 (max_speed
+ * >= 0). */
+typedef struct gait_controller_desc {
+  uint32_t struct_size;     /* 0 or sizeof(gait_controller_desc) */
+  const gait_asset* asset;  /* required; the controller keeps it alive */
+  gait_controller_mode mode;
+  float max_speed;          /* cap on the desired speed (m/s); 0 = none */
+  float turn_gain;          /* desired turn rate = gain * heading error (1/s); 2.5 */
+  float max_turn_rate;      /* rad/s; 2.5 */
+  float smoothing_time;     /* s the parameters take to approach their target; 0.12 */
+  float stand_speed;        /* below this desired speed (m/s) it stops; 0.05 */
+  float max_substep;        /* longer ticks are split (s); 1/60 */
+  float max_tick;           /* longer ticks are clamped (s, logged); 0.5 */
+  float requery_interval;   /* s between index queries at a steady command; 0.1 */
+  /* Rate limits: stride per s (3), turn rad per cycle per s (8), facing rad
+   * per s (4), cadence per s (1.5). */
+  float stride_rate;
+  float turn_rate;
+  float facing_rate;
+  float cadence_rate;
+  /* Where it stands at creation and after gait_controller_reset(). */
+  gait_vec2 start_position;
+  float start_heading;      /* rad */
+  /* Zero = the asset's allocator and logger. */
+  gait_allocator allocator;
+  gait_logger logger;
+} gait_controller_desc;
+
+/* Errors: INVALID_ARGUMENT (NULL desc/out/asset, bad struct_size, a
+ * negative or non-finite setting), OUT_OF_MEMORY. */
+GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
+                                            gait_controller** out, gait_error* err);
+
+/* NULL is a no-op. Always GAIT_RESULT_OK. */
+GAIT_API gait_result gait_controller_destroy(gait_controller* controller);
+
+/* One tick's command. */
+typedef struct gait_tick_input {
+  float dt;           /* s, finite, >= 0 (0 refreshes the pose only) */
+  gait_vec2 velocity; /* desired world velocity (m/s); below stand_speed = stop */
+  float heading;      /* desired facing yaw (rad; any finite angle) */
+} gait_tick_input;
+
+/* Advances the character by input->dt toward the desired velocity and
+ * heading. Does not allocate through the hooks (the C++ index search makes
+ * one 16-byte heap allocation per query, a FLANN detail).
+ * Errors: INVALID_ARGUMENT (NULL, or a non-finite or negative value: the
+ * controller is left exactly as it was, so the next valid tick works).
+ * A dt longer than max_tick is clamped (OK, logged as a warning, and
+ * reported by gait_controller_state.last_tick_clamped). */
+GAIT_API gait_result gait_controller_tick(gait_controller* controller,
+                                          const gait_tick_input* input, gait_error* err);
+
+/* Ticks controllers[i] with inputs[i] for i in [0, count), in order, on the
+ * calling thread (split the array across your own workers to use several
+ * threads; controllers must then be distinct between workers). Each entry
+ * is independent: a failing entry leaves its controller unchanged and the
+ * others are still ticked. `results` (optional, count entries) receives each
+ * entry's code. Returns OK when every entry succeeded, else the first
+ * failing entry's code (err names the entry). count 0 is OK.
+ * Errors: INVALID_ARGUMENT (NULL arrays with count > 0, a NULL controller,
+ * a bad input). */
+GAIT_API gait_result gait_controller_tick_batch(gait_controller* const* controllers,
+                                                const gait_tick_input* inputs, size_t count,
+                                                gait_result* results, gait_error* err);
+
+/* The pose after the last tick, joint_count entries:
+ * local:  each joint relative to its parent; root joints relative to the
+ *         root transform (gait_controller_get_root);
+ * model:  each joint relative to the root transform (column-major 4x4).
+ * World = root * model. Errors: see gait_asset_get_joint_parents. */
+GAIT_API gait_result gait_controller_get_local_pose(const gait_controller* controller,
+                                                    gait_transform* out, int32_t capacity,
+                                                    int32_t* out_count, gait_error* err);
+GAIT_API gait_result gait_controller_get_model_pose(const gait_controller* controller,
+                                                    gait_mat4* out, int32_t capacity,
+                                                    int32_t* out_count, gait_error* err);
+
+/* The character's root in the world: on the ground under the hips, yawed to
+ * the body's facing. Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_controller_get_root(const gait_controller* controller,
+                                              gait_transform* out, gait_error* err);
+
+typedef enum gait_foot_phase {
+  GAIT_FOOT_PHASE_FLYING = 0,     /* swing: follows the animation */
+  GAIT_FOOT_PHASE_LANDING = 1,    /* settling onto its lock */
+  GAIT_FOOT_PHASE_SUPPORTING = 2, /* planted */
+  GAIT_FOOT_PHASE_DEPARTING = 3,  /* heel rising, leaving the lock */
+  GAIT_FOOT_PHASE_FORCE_32 = 0x7fffffff
+} gait_foot_phase;
+
+typedef struct gait_foot_state {
+  gait_foot_phase phase;
+  int32_t locked;           /* 1 = planted in the world at lock_position */
+  float lock_position[3];   /* world (m); meaningful when locked */
+  float ankle_position[3];  /* world (m), after repair */
+  float ik_residual;        /* m the ankle misses its goal by */
+} gait_foot_state;
+
+typedef enum gait_locomotion {
+  GAIT_LOCOMOTION_WALKING = 0,
+  GAIT_LOCOMOTION_STOPPING = 1, /* finishing its step */
+  GAIT_LOCOMOTION_STANDING = 2, /* on both feet */
+  GAIT_LOCOMOTION_FORCE_32 = 0x7fffffff
+} gait_locomotion;
+
+typedef struct gait_controller_state {
+  uint32_t struct_size;     /* in: 0 or sizeof(gait_controller_state) */
+  gait_locomotion locomotion;
+  gait_vec2 position;       /* world (m): the root on the ground */
+  float path_heading;       /* rad: where the path heads */
+  float facing;             /* rad: the body's yaw (that of the root transform) */
+  float speed;              /* m/s */
+  float stopping_distance;  /* m it needs to come to a stand from now */
+  float cycle_phase;        /* frames into the cycle, [0, frame_count) */
+  gait_params params;       /* the deformation in use */
+  float quality;            /* of the sample it came from, [0, 1] */
+  gait_foot_state feet[2];  /* indexed by gait_side */
+  int32_t last_tick_clamped;  /* 1 when the last tick's dt was > max_tick */
+  int32_t last_tick_substeps;
+} gait_controller_state;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad out->struct_size). */
+GAIT_API gait_result gait_controller_get_state(const gait_controller* controller,
+                                               gait_controller_state* out, gait_error* err);
+
+/* *out = the asset the controller was made from (its joint names, parents
+ * and envelope). Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_controller_get_asset(const gait_controller* controller,
+                                               const gait_asset** out, gait_error* err);
+
+/* Back to standing at the desc's start position and heading, feet on the
+ * ground. Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_controller_reset(gait_controller* controller, gait_error* err);
+
+/* Moves the character (walking or not) to `position` facing `heading`
+ * without walking there; the feet unlock. Errors: INVALID_ARGUMENT (NULL,
+ * non-finite; nothing changes). */
+GAIT_API gait_result gait_controller_teleport(gait_controller* controller, gait_vec2 position,
+                                              float heading, gait_error* err);
+
+/* ---- path follower ------------------------------------------------------ */
+
+typedef struct gait_path_follower gait_path_follower;
+
+/* Every float: 0 = the default given; otherwise finite and > 0. */
+typedef struct gait_path_follower_desc {
+  uint32_t struct_size;   /* 0 or sizeof(gait_path_follower_desc) */
+  float speed;            /* cruise speed (m/s); 1.2 */
+  float lookahead;        /* m ahead along the path that is steered at; 0.7 */
+  float slow_radius;      /* m before the end where the speed ramps down; 1.0 */
+  float min_speed;        /* m/s floor of that ramp; 0.3 */
+  float arrive_radius;    /* m: closer than this to the end = arrived; 0.08 */
+  float corner_slowdown;  /* speed factor at a 90-degree corner, (0, 1]; 0.4 */
+  int32_t fixed_facing;   /* 1 = keep facing `facing` (strafe); 0 = face the velocity */
+  float facing;           /* rad, with fixed_facing */
+  gait_allocator allocator;
+  gait_logger logger;
+} gait_path_follower_desc;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad struct_size, a setting out of range),
+ * OUT_OF_MEMORY. */
+GAIT_API gait_result gait_path_follower_create(const gait_path_follower_desc* desc,
+                                               gait_path_follower** out, gait_error* err);
+
+/* NULL is a no-op. Always GAIT_RESULT_OK. */
+GAIT_API gait_result gait_path_follower_destroy(gait_path_follower* follower);
+
+/* Visit `waypoints` (count >= 1) in order, starting from `from` (usually the
+ * character's position, gait_controller_state.position). Replaces any path.
+ * Errors: INVALID_ARGUMENT (NULL, count < 1, a non-finite point: the old path
+ * is kept), OUT_OF_MEMORY. */
+GAIT_API gait_result gait_path_follower_set_path(gait_path_follower* follower, gait_vec2 from,
+                                                 const gait_vec2* waypoints, int32_t count,
+                                                 gait_error* err);
+
+/* set_path with the single waypoint `target` (a click). */
+GAIT_API gait_result gait_path_follower_set_target(gait_path_follower* follower, gait_vec2 from,
+                                                   gait_vec2 target, gait_error* err);
+
+typedef struct gait_follow_command {
+  gait_vec2 velocity; /* desired world velocity (m/s) */
+  float heading;      /* desired facing (rad) */
+  int32_t arrived;    /* 1 once the end is reached (velocity is then 0) */
+  float remaining;    /* m along the path to its end */
+} gait_follow_command;
+
+/* The command for `controller` where it is now, without ticking it: feed
+ * it to gait_controller_tick_batch() to tick many characters at once.
+ * Progress along the path advances. With no path: arrived, velocity 0.
+ * Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_path_follower_update(gait_path_follower* follower,
+                                               const gait_controller* controller,
+                                               gait_follow_command* out, gait_error* err);
+
+/* update(), then ticks the controller by dt with the command.
+ * `out` is optional. Errors: INVALID_ARGUMENT (NULL, bad dt: nothing ticks). */
+GAIT_API gait_result gait_path_follower_step(gait_path_follower* follower,
+                                             gait_controller* controller, float dt,
+                                             gait_follow_command* out, gait_error* err);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* GAIT_H_ */

@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# Fuzz the loaders and the controller (issue #8), with libFuzzer + ASan + UBSan.
+#
+#   scripts/fuzz.sh                 every harness for 1,000,000 runs (on demand)
+#   scripts/fuzz.sh --ci            every harness for a bounded run (CI), ~10 min in all
+#   scripts/fuzz.sh --time 3600     every harness for an hour
+#   scripts/fuzz.sh --runs 5000000 gait_fuzz_bvh    one harness, longer
+#   scripts/fuzz.sh --catalogue     rewrite docs/errors.md from gait_error_catalogue
+#
+# Options: --runs N | --time SECONDS   per harness (default --runs 1000000)
+#          --ci                        bounded mode: CI_RUNS runs each (below)
+#          --parallel P                harnesses run P at a time (default 1)
+#          --no-build                  use the build as it is
+# Harnesses: gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
+#
+# The build is $GAIT_ASAN_BUILD_DIR (default build/sanitize-asan: clang-14,
+# -fsanitize=fuzzer-no-link,address,undefined on the whole SDK, the same
+# build scripts/sanitizers.sh asan uses). Each harness keeps a working corpus
+# in <build>/fuzz_corpus/<harness> (grows across runs; never in the repo),
+# seeded from <build>/tests/fuzz/seeds/ (written by the build from
+# ../shared/data and generated files). A crash leaves its input in
+# <build>/fuzz_artifacts/<harness>/ and makes this script exit 1; replay it
+# with <build>/tests/fuzz/<harness> <file>.
+#
+# Runs under nice, one process per harness (-jobs=1), so it can share the
+# machine. Prints the executions each harness ran.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+BUILD=${GAIT_ASAN_BUILD_DIR:-$ROOT/build/sanitize-asan}
+CC_BIN=${GAIT_FUZZ_CC:-clang-14}
+CXX_BIN=${GAIT_FUZZ_CXX:-clang++-14}
+ALL_HARNESSES=(gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller)
+# Bounded CI runs per harness, chosen so that the four together take about
+# 10 minutes on a busy 2-core machine (see the report of issue #8).
+declare -A CI_RUNS=([gait_fuzz_bvh]=200000 [gait_fuzz_gltf]=60000 [gait_fuzz_asset]=100000
+                    [gait_fuzz_controller]=20000)
+# Input size limits (bytes): big enough for the largest generated seed of
+# each kind, small enough to keep executions fast. Larger seeds (the shared
+# files) are cut to this size by libFuzzer.
+declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=65536 [gait_fuzz_asset]=65536
+                    [gait_fuzz_controller]=1200)
+declare -A DICT=([gait_fuzz_bvh]=tests/fuzz/bvh.dict [gait_fuzz_gltf]=tests/fuzz/gltf.dict)
+declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_asset]=asset
+                  [gait_fuzz_controller]=controller)
+
+mode=runs
+amount=1000000
+parallel=1
+build=1
+catalogue=0
+harnesses=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --ci) mode=ci ;;
+    --runs) mode=runs; amount=$2; shift ;;
+    --time) mode=time; amount=$2; shift ;;
+    --parallel) parallel=$2; shift ;;
+    --no-build) build=0 ;;
+    --catalogue) catalogue=1 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
+    gait_fuzz_*) harnesses+=("$1") ;;
+    *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+[[ ${#harnesses[@]} -eq 0 ]] && harnesses=("${ALL_HARNESSES[@]}")
+
+configure() {
+  if [[ ! -f $BUILD/CMakeCache.txt ]]; then
+    CC=$CC_BIN CXX=$CXX_BIN cmake -S "$ROOT" -B "$BUILD" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+      -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link" \
+      -DGAIT_SANITIZE=ON -DGAIT_BUILD_FUZZERS=ON \
+      -DGAIT_BUILD_BENCHMARKS=OFF -DGAIT_BUILD_SAMPLES=OFF >/dev/null
+  else
+    cmake "$BUILD" >/dev/null  # pick up new source files
+  fi
+}
+
+if [[ $catalogue -eq 1 ]]; then
+  configure
+  nice -n 10 cmake --build "$BUILD" --target gait_error_catalogue -j2
+  "$BUILD/tests/fuzz/gait_error_catalogue" > docs/errors.md
+  echo "wrote docs/errors.md"
+  exit 0
+fi
+
+if [[ $build -eq 1 ]]; then
+  configure
+  nice -n 10 cmake --build "$BUILD" -j2 --target gait_fuzz_seeds "${harnesses[@]}"
+fi
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+run_one() {
+  local h=$1 limit
+  case $mode in
+    ci) limit="-runs=${CI_RUNS[$h]}" ;;
+    runs) limit="-runs=$amount" ;;
+    time) limit="-max_total_time=$amount" ;;
+  esac
+  local corpus=$BUILD/fuzz_corpus/$h artifacts=$BUILD/fuzz_artifacts/$h/
+  local logs=$BUILD/fuzz_logs/$h
+  rm -rf "$logs"
+  mkdir -p "$corpus" "$artifacts" "$logs"
+  local args=("$limit" -jobs=1 -max_len="${MAX_LEN[$h]}" -timeout=20 -rss_limit_mb=2560
+              -print_final_stats=1 -artifact_prefix="$artifacts")
+  [[ -n ${DICT[$h]:-} ]] && args+=(-dict="$ROOT/${DICT[$h]}")
+  local start=$SECONDS rc=0
+  # With -jobs=1 libFuzzer runs one worker process whose output goes to
+  # fuzz-0.log in the working directory: run in the harness's log directory.
+  ( cd "$logs" &&
+    nice -n 10 "$BUILD/tests/fuzz/$h" "${args[@]}" "$corpus" "$BUILD/tests/fuzz/seeds/${SEEDS[$h]}" \
+      >"$logs/driver.log" 2>&1 ) || rc=$?
+  # A crash in the worker shows in its log even if the driver exits 0.
+  if grep -qE 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)|runtime error:|FUZZ ORACLE FAILED|SUMMARY: ' "$logs"/*.log; then
+    [[ $rc -eq 0 ]] && rc=1
+  fi
+  local execs
+  execs=$(grep -ho 'stat::number_of_executed_units: *[0-9]*' "$logs"/*.log |
+          awk '{s += $2} END {print s + 0}')
+  local line
+  line=$(printf '%-22s %10s runs  %6ss  %s' "$h" "$execs" "$((SECONDS - start))" \
+         "$([[ $rc -eq 0 ]] && echo ok || echo "FAILED (see $logs/fuzz-0.log)")")
+  echo "$line"
+  echo "$line" >"$logs/summary"
+  echo "$rc" >"$logs/rc"
+}
+
+case $mode in
+  ci) echo "fuzzing (bounded CI runs) in $BUILD" ;;
+  runs) echo "fuzzing ($amount runs each) in $BUILD" ;;
+  time) echo "fuzzing (${amount}s each) in $BUILD" ;;
+esac
+for h in "${harnesses[@]}"; do
+  run_one "$h" &
+  while [[ $(jobs -rp | wc -l) -ge $parallel ]]; do wait -n || true; done
+done
+wait
+failed=0
+for h in "${harnesses[@]}"; do
+  [[ $(cat "$BUILD/fuzz_logs/$h/rc" 2>/dev/null || echo 1) == 0 ]] || failed=1
+done
+# Any crash, timeout or leak input left behind fails the run.
+if compgen -G "$BUILD/fuzz_artifacts/*/*" >/dev/null; then
+  echo "inputs that crashed, timed out or leaked (replay: <build>/tests/fuzz/<harness> FILE):" >&2
+  ls -l "$BUILD"/fuzz_artifacts/*/* >&2
+  failed=1
+fi
+exit $failed

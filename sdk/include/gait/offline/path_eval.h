@@ -1,0 +1,90 @@
+// Path following, measured (DESIGN.md, Measures): drive a Controller along a
+// path with a PathFollower at a fixed tick and record foot skate, planted
+// drift, path error, arrival, responsiveness, pops, IK failures, leg
+// collisions and ground penetration. Used by `gait follow`, the automated
+// path-following tests and docs/path-following.md.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gait/core/status.h"
+#include "gait/runtime/controller.h"
+#include "gait/runtime/path_follower.h"
+
+namespace gait {
+
+// A path as the `gait follow` JSON gives it, plus optional speed changes.
+struct PathSpec {
+  std::string name;
+  std::vector<Vec2> waypoints;
+  float speed = 1.2f;
+  std::optional<float> facing;  // fixed facing (strafe), rad
+  // Speed schedule: from arc length s (m) on, cruise at the given speed.
+  std::vector<std::pair<float, float>> speed_changes;
+  // Extra targets given later (click sequences): at time t (s) the path is
+  // replaced by a straight walk to the target.
+  std::vector<std::pair<float, Vec2>> retargets;
+};
+
+// Parses {"waypoints": [[x, z], ...], "speed": m/s, "facing": null | rad}.
+Result<PathSpec> parse_path_json(const std::string& text, const std::string& source_name);
+Result<PathSpec> load_path_json(const std::string& path);
+
+struct FollowOptions {
+  float dt = 1.0f / 60.0f;    // tick (s)
+  float max_time = 0.0f;      // s; 0 = 3 x (length / speed) + 8
+  ControllerSettings controller;
+  PathFollowerSettings follower;  // speed and facing come from the PathSpec
+  bool record = false;        // keep every tick's pose (for export)
+};
+
+struct FollowMeasures {
+  bool arrived = false;
+  float final_error_m = 0.0f;     // root to the last waypoint at the end
+  float time_s = 0.0f;            // until arrival (or max_time)
+  float expected_time_s = 0.0f;   // path length / speed
+  float path_length_m = 0.0f;
+  float foot_skate_cm_s = 0.0f;   // soft-weighted, per second (H = 3.3 cm)
+  float planted_drift_mm = 0.0f;  // largest ankle motion while Supporting
+  float path_error_mean_m = 0.0f;
+  float path_error_max_m = 0.0f;
+  float heading_response_s = -1.0f;  // after a corner: to within 5 deg (-1: none)
+  float speed_response_s = -1.0f;    // after a speed change: to 90 % (-1: none)
+  float pop_ratio = 0.0f;         // largest joint angular-velocity change / source's
+  float ik_failure_fraction = 0.0f;  // ticks with an ankle residual > 1 mm
+  float ik_max_residual_m = 0.0f;
+  int leg_collision_ticks = 0;    // ticks with leg capsules interpenetrating
+  float ground_penetration_m = 0.0f;  // deepest foot point below the floor
+  int nan_count = 0;              // non-finite outputs seen
+  int ticks = 0;
+  float mean_quality = 0.0f;
+};
+
+struct FollowRecord {
+  float dt = 0.0f;
+  std::vector<Transform> root;    // per tick
+  std::vector<Transform> local;   // per tick, joint_count each
+};
+
+struct FollowResult {
+  FollowMeasures measures;
+  FollowRecord record;  // when FollowOptions::record
+};
+
+Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, const PathSpec& path,
+                                     const FollowOptions& options = {});
+
+// The report JSON of `gait follow`: the Gait measures, plus baseline_b0 and
+// baseline_b1 when given.
+std::string follow_report_json(const FollowMeasures& gait, const FollowMeasures* b0,
+                               const FollowMeasures* b1, int indent = 2);
+
+// The standard scenarios of the path-following suite (DESIGN.md, issue 4):
+// straight, corner, U-turn, circles r = 1, 2, 5 m, figure-8, zigzag, speed
+// changes, strafe, and `random_count` random click sequences from fixed seeds.
+std::vector<PathSpec> standard_scenarios(int random_count = 20);
+
+}  // namespace gait

@@ -1,0 +1,89 @@
+// gait suite [FILE|--builtin] [--markdown OUT.md] [--json OUT.json]
+// The automated path-following scenarios, with baselines B0 and B1.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+
+namespace gait::cli {
+
+namespace {
+
+std::string fmt(float v, int digits = 2) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+void add_suite(CLI::App& app, int* exit_code) {
+  auto* cmd = app.add_subcommand("suite", "run the path-following scenarios (Gait, B0, B1)");
+  auto opts = std::make_shared<SourceOptions>();
+  auto bopts = std::make_shared<BakeCliOptions>();
+  auto md = std::make_shared<std::string>();
+  auto json_out = std::make_shared<std::string>();
+  auto randoms = std::make_shared<int>(20);
+  opts->add_to(cmd);
+  cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
+  cmd->add_option("--json", *json_out, "write every measure (JSON) here");
+  cmd->add_option("--random", *randoms, "how many random click sequences");
+  cmd->callback([=] {
+    std::optional<Character> character;
+    Result<std::shared_ptr<const MotionAsset>> asset = load_or_bake(*opts, *bopts, &character);
+    if (!asset.ok()) {
+      *exit_code = fail(asset.status());
+      return;
+    }
+    Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(*asset);
+    if (!index.ok()) {
+      *exit_code = fail(index.status());
+      return;
+    }
+    std::ostringstream table;
+    table << "| scenario | method | arrived | final err (m) | skate (cm/s) | planted drift (mm) | "
+             "path err mean/max (m) | time / expected (s) | pops (x source) | IK fail | "
+             "collision ticks |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    nlohmann::ordered_json all = nlohmann::json::array();
+    int failed = 0;
+    for (const PathSpec& spec : standard_scenarios(*randoms)) {
+      nlohmann::ordered_json row;
+      row["scenario"] = spec.name;
+      const std::pair<const char*, ControllerMode> methods[] = {
+          {"Gait", ControllerMode::kGait},
+          {"B0", ControllerMode::kBaselineB0},
+          {"B1", ControllerMode::kBaselineB1}};
+      for (const auto& [name, mode] : methods) {
+        FollowOptions fo;
+        fo.controller.mode = mode;
+        Result<FollowResult> r = simulate_follow(*index, spec, fo);
+        if (!r.ok()) {
+          *exit_code = fail(r.status());
+          return;
+        }
+        const FollowMeasures& m = r->measures;
+        if (mode == ControllerMode::kGait && !m.arrived) ++failed;
+        table << "| " << spec.name << " | " << name << " | " << (m.arrived ? "yes" : "no")
+              << " | " << fmt(m.final_error_m) << " | " << fmt(m.foot_skate_cm_s, 1) << " | "
+              << fmt(m.planted_drift_mm, 2) << " | " << fmt(m.path_error_mean_m) << " / "
+              << fmt(m.path_error_max_m) << " | " << fmt(m.time_s, 1) << " / "
+              << fmt(m.expected_time_s, 1) << " | " << fmt(m.pop_ratio, 1) << " | "
+              << fmt(100.0f * m.ik_failure_fraction, 1) << " % | " << m.leg_collision_ticks
+              << " |\n";
+        row[name] = nlohmann::json::parse(follow_report_json(m, nullptr, nullptr, -1));
+      }
+      all.push_back(row);
+    }
+    std::cout << table.str();
+    std::cout << failed << " Gait scenarios did not arrive\n";
+    if (!md->empty()) std::ofstream(*md) << table.str();
+    if (!json_out->empty()) std::ofstream(*json_out) << all.dump(2) << "\n";
+  });
+}
+
+}  // namespace gait::cli

@@ -1,0 +1,407 @@
+// Writes the seed corpora of the fuzz harnesses into a build directory:
+//
+//   <out>/bvh/         tiny hand-written BVH files, the shared CMU clips cut
+//                      to their first frames, and the shared files themselves
+//   <out>/gltf/        small .glb/.gltf files exported from the built-in walker
+//                      and from the shared glTF characters (no mesh), tiny
+//                      hand-written documents, and the shared files themselves
+//   <out>/asset/       the frozen tests/data/asset_v1_small.gait and a small
+//                      bake of the built-in walker
+//   <out>/controller/  input sequences for the controller harnesses
+//                      (encoding: fuzz_input.h)
+//   <out>/builtin_small.gait  the asset the controller harnesses drive
+//
+// The shared data (../shared/data, or $GAIT_TEST_DATA) is read from where it
+// lives and copied only into <out>, never into the repository. Without it the
+// generated seeds are still written (and a note says so).
+//
+// Usage: gait_make_fuzz_seeds OUT_DIR SOURCE_DIR [DATA_DIR]
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fuzz_input.h"
+#include "gait/offline/asset_writer.h"
+#include "gait/offline/bake.h"
+#include "gait/offline/builtin_walker.h"
+#include "gait/offline/cycle_analysis.h"
+#include "gait/offline/gltf_exporter.h"
+#include "gait/offline/import.h"
+#include "gait/offline/leg_map_detect.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int g_failures = 0;
+
+void fail(const std::string& what) {
+  std::cerr << "make_fuzz_seeds: " << what << "\n";
+  ++g_failures;
+}
+
+void write_text(const fs::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << s;
+  if (!out) fail("cannot write " + p.string());
+}
+
+void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  if (!out) fail("cannot write " + p.string());
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// ------------------------------------------------------------------ BVH ----
+
+// The unit tests' base file (tests/unit/bvh_importer_test.cpp, good_lines()).
+const char kTinyBvh[] =
+    "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n"
+    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "  JOINT Leg\n  {\n    OFFSET 0 -1 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    "    End Site\n    {\n      OFFSET 0 -1 0\n    }\n  }\n}\n"
+    "MOTION\nFrames: 2\nFrame Time: 0.1\n0 1 0 0 0 0 0 0 0\n0 1 0 0 0 0 10 0 0\n";
+
+// A Z-up biped in centimetres with two legs, CRLF line ends and a BOM: the
+// unit detection, the up-axis detection and the reference-pose skip.
+std::string zup_biped_bvh() {
+  std::string s =
+      "\xEF\xBB\xBFHIERARCHY\r\nROOT Hips\r\n{\r\n\tOFFSET 0 0 95\r\n"
+      "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\r\n";
+  for (const char* side : {"Left", "Right"}) {
+    const char* x = side[0] == 'L' ? "10" : "-10";
+    s += std::string("\tJOINT ") + side + "UpLeg\r\n\t{\r\n\t\tOFFSET " + x +
+         " 0 -5\r\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n"
+         "\t\tJOINT " + side + "Leg\r\n\t\t{\r\n\t\t\tOFFSET 0 0 -45\r\n"
+         "\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n"
+         "\t\t\tJOINT " + side + "Foot\r\n\t\t\t{\r\n\t\t\t\tOFFSET 0 0 -43\r\n"
+         "\t\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n"
+         "\t\t\t\tEnd Site\r\n\t\t\t\t{\r\n\t\t\t\t\tOFFSET 0 12 -5\r\n\t\t\t\t}\r\n"
+         "\t\t\t}\r\n\t\t}\r\n\t}\r\n";
+  }
+  s += "}\r\nMOTION\r\nFrames: 4\r\nFrame Time: 0.0333333\r\n";
+  const char* frames[] = {"0 0 95 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0",
+                          "0 2 94 1 2 3 20 -5 0 10 0 0 -5 0 0 -15 3 0 5 0 0 0 0 0",
+                          "0 4 95 1 2 3 10 -5 0 5 0 0 5 0 0 -5 3 0 10 0 0 0 0 0",
+                          "0 6 96 1 2 3 0 -5 0 0 0 0 15 0 0 5 3 0 20 0 0 0 0 0"};
+  for (const char* f : frames) s += std::string(f) + "\r\n";
+  return s;
+}
+
+// A real file cut to its first `keep` frames (hierarchy untouched).
+std::string cut_bvh(const std::string& text, int keep) {
+  std::istringstream in(text);
+  std::string line, out;
+  int frames_seen = -1;  // -1 before "Frame Time:"
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (frames_seen >= 0) {
+      if (frames_seen++ >= keep) break;
+    } else if (line.rfind("Frames:", 0) == 0) {
+      line = "Frames: " + std::to_string(keep);
+    } else if (line.rfind("Frame Time:", 0) == 0) {
+      frames_seen = 0;
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+// ----------------------------------------------------------------- glTF ----
+
+// One joint, key times [0, 1], a scale sampler (the unit tests' one_joint_doc
+// with a valid sampler), and a two-joint document with a Z-up root node,
+// STEP / LINEAR / CUBICSPLINE samplers (as tests/unit/gltf_test.cpp's).
+const char kOneJointGltf[] = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "root"}], "skins": [{"joints": [0]}],
+  "buffers": [{"byteLength": 32, "uri": "data:application/octet-stream;base64,AAAAAAAAgD8AAIA/AACAPwAAgD8AAABAAAAAQAAAAEA="}],
+  "bufferViews": [{"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "animations": [{"name": "Grow", "samplers": [{"input": 0, "output": 1, "interpolation": "LINEAR"}],
+                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "scale"}}]}]})";
+
+std::string base64(const std::vector<uint8_t>& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const uint32_t v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
+    for (int s = 18; s >= 0; s -= 6) out += k[(v >> s) & 63];
+  }
+  if (i + 1 == in.size()) {
+    const uint32_t v = in[i] << 16;
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const uint32_t v = (in[i] << 16) | (in[i + 1] << 8);
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += k[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string two_joint_gltf() {
+  std::vector<float> f = {
+      0, 1,                                                      // times (acc 0)
+      0, 0.5f,                                                   // step times (acc 1)
+      0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0,      // cubic VEC3 (acc 2)
+      0, 0, 0, 1, 0, 0.70710677f, 0, 0.70710677f,                // rotation VEC4 (acc 3)
+      0, 0.5f, 0, 0, 0.7f, 0,                                    // step VEC3 (acc 4)
+  };
+  std::vector<uint8_t> bin(f.size() * 4);
+  std::memcpy(bin.data(), f.data(), bin.size());
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "Top", "rotation": [-0.7071067811865476, 0, 0, 0.7071067811865476], "children": [1]},
+            {"name": "Hip", "translation": [0, 0, 1], "children": [2]},
+            {"name": "Hip", "translation": [0, 0.5, 0]}],
+  "skins": [{"joints": [2, 1]}],
+  "buffers": [{"byteLength": )" +
+         std::to_string(bin.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+         base64(bin) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8},
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 8},
+                  {"buffer": 0, "byteOffset": 16, "byteLength": 72},
+                  {"buffer": 0, "byteOffset": 88, "byteLength": 32},
+                  {"buffer": 0, "byteOffset": 120, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [0.5]},
+                {"bufferView": 2, "componentType": 5126, "count": 6, "type": "VEC3"},
+                {"bufferView": 3, "componentType": 5126, "count": 2, "type": "VEC4"},
+                {"bufferView": 4, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "animations": [{"name": "Move",
+    "samplers": [{"input": 0, "output": 2, "interpolation": "CUBICSPLINE"},
+                 {"input": 0, "output": 3, "interpolation": "LINEAR"},
+                 {"input": 1, "output": 4, "interpolation": "STEP"}],
+    "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}},
+                 {"sampler": 1, "target": {"node": 1, "path": "rotation"}},
+                 {"sampler": 2, "target": {"node": 2, "path": "translation"}}]}]})";
+}
+
+void export_seed(const gait::Character& c, const fs::path& p, bool mesh) {
+  gait::GltfExportOptions o;
+  o.include_mesh = mesh;
+  const gait::Status s = gait::export_glb(c, p.string(), o);
+  if (!s.ok()) fail("export " + p.string() + ": " + s.to_string());
+}
+
+// ------------------------------------------------------------ controller ----
+
+class Ops {
+ public:
+  explicit Ops(uint8_t setup) { b_.push_back(setup); }
+  // A float as raw bits (selector 0).
+  Ops& f(float v) {
+    b_.push_back(0);
+    uint32_t u;
+    std::memcpy(&u, &v, 4);
+    for (int k = 0; k < 4; ++k) b_.push_back(static_cast<uint8_t>(u >> (8 * k)));
+    return *this;
+  }
+  // A special value by its selector (fuzz_input.h).
+  Ops& special(gait::fuzz::FloatKind kind, bool negative = false) {
+    b_.push_back(static_cast<uint8_t>(static_cast<uint8_t>(kind) | (negative ? 16 : 0)));
+    return *this;
+  }
+  Ops& tick() {
+    b_.push_back(static_cast<uint8_t>(gait::fuzz::Op::kTick));
+    return *this;
+  }
+  Ops& tick(float dt, float vx, float vz, float h) { return tick().f(dt).f(vx).f(vz).f(h); }
+  Ops& reset() {
+    b_.push_back(static_cast<uint8_t>(gait::fuzz::Op::kReset));
+    return *this;
+  }
+  Ops& teleport() {
+    b_.push_back(static_cast<uint8_t>(gait::fuzz::Op::kTeleport));
+    return *this;
+  }
+  Ops& teleport(float x, float z, float h) { return teleport().f(x).f(z).f(h); }
+  const std::vector<uint8_t>& bytes() const { return b_; }
+
+ private:
+  std::vector<uint8_t> b_;
+};
+
+void write_controller_seeds(const fs::path& dir) {
+  using K = gait::fuzz::FloatKind;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  {
+    Ops o(0);  // walk forward, then stop
+    for (int i = 0; i < 40; ++i) o.tick(1.0f / 60.0f, 0.0f, 1.3f, 0.0f);
+    for (int i = 0; i < 20; ++i) o.tick(1.0f / 60.0f, 0.0f, 0.0f, 0.0f);
+    write_bytes(dir / "walk_then_stop", o.bytes());
+  }
+  {
+    Ops o(0);  // curve left, side-step, turn around
+    for (int i = 0; i < 20; ++i) o.tick(1.0f / 30.0f, 0.6f, 1.0f, 0.5f);
+    for (int i = 0; i < 20; ++i) o.tick(1.0f / 30.0f, 1.0f, 0.0f, 0.0f);
+    for (int i = 0; i < 20; ++i) o.tick(1.0f / 30.0f, 0.0f, -1.2f, 3.14159f);
+    write_bytes(dir / "curve_sidestep_turn", o.bytes());
+  }
+  for (uint8_t mode : {1, 2, 4 + 0}) {
+    Ops o(mode);  // the baselines, and a speed cap
+    for (int i = 0; i < 30; ++i) o.tick(0.05f, 0.3f, 2.5f, 0.1f);
+    o.tick(0.05f, 0.0f, 0.0f, 0.0f).tick(0.5f, 0.0f, 0.0f, 0.0f);
+    write_bytes(dir / ("mode_" + std::to_string(mode)), o.bytes());
+  }
+  {
+    Ops o(0);  // every refused input, between valid ones
+    o.tick(0.1f, 0.0f, 1.0f, 0.0f)
+        .tick(nan, 0.0f, 1.0f, 0.0f)
+        .tick(inf, 0.0f, 1.0f, 0.0f)
+        .tick(-0.01f, 0.0f, 1.0f, 0.0f)
+        .tick(0.1f, nan, 1.0f, 0.0f)
+        .tick(0.1f, 0.0f, -inf, 0.0f)
+        .tick(0.1f, 0.0f, 1.0f, nan)
+        .teleport(nan, 0.0f, 0.0f)
+        .teleport(0.0f, inf, 0.0f)
+        .teleport(0.0f, 0.0f, -inf)
+        .tick(0.1f, 0.0f, 1.0f, 0.0f);
+    write_bytes(dir / "refused_inputs", o.bytes());
+  }
+  {
+    Ops o(0);  // huge but finite values
+    o.tick(0.1f, 0.0f, 1.0f, 0.0f)
+        .tick(1e30f, 0.0f, 1.0f, 0.0f)
+        .tick(FLT_MAX, 0.0f, 1.0f, 0.0f)
+        .tick(0.1f, 1e30f, 1e30f, 0.0f)
+        .tick(0.1f, -FLT_MAX, FLT_MAX, 1e30f)
+        .tick(0.1f, 0.0f, 1.0f, -FLT_MAX)
+        .tick(std::numeric_limits<float>::denorm_min(), 0.0f, 1.0f, 0.0f)
+        .tick(0.0f, 0.0f, 1.0f, 0.0f);
+    write_bytes(dir / "huge_values", o.bytes());
+  }
+  {
+    Ops o(0);  // teleports and resets interleaved with walking
+    for (int i = 0; i < 10; ++i) o.tick(0.05f, 0.0f, 1.0f, 0.0f);
+    o.teleport(5.0f, -3.0f, 1.0f);
+    for (int i = 0; i < 10; ++i) o.tick(0.05f, 1.0f, 0.0f, 1.0f);
+    o.reset();
+    for (int i = 0; i < 5; ++i) o.tick(0.05f, 0.0f, 1.0f, 0.0f);
+    o.teleport(1e6f, 1e6f, 0.0f).tick(0.1f, 0.0f, 1.0f, 0.0f).reset();
+    o.teleport(-0.0f, 0.0f, 100.0f).tick(0.1f, 0.0f, 1.0f, 0.0f);
+    write_bytes(dir / "teleport_reset", o.bytes());
+  }
+  {
+    Ops o(0);  // the special selectors themselves
+    o.tick().special(K::kMilli).f(0.0f).f(1.0f).f(0.0f);
+    o.tick().f(0.1f).special(K::kHuge).special(K::kHuge, true).special(K::kFltMax);
+    o.tick().special(K::kDenormal).special(K::kZero, true).special(K::kMega).special(K::kInt16);
+    o.teleport().special(K::kMega).special(K::kMega, true).special(K::kZero);
+    o.tick().special(K::kNan).special(K::kPosInf).special(K::kNegInf).special(K::kZero);
+    write_bytes(dir / "selectors", o.bytes());
+  }
+}
+
+// ---------------------------------------------------------------- asset ----
+
+gait::Result<std::shared_ptr<const gait::MotionAsset>> bake_builtin() {
+  const gait::Character walker = gait::builtin_character();
+  gait::Result<gait::LegMap> legs = gait::detect_leg_map(walker.skeleton);
+  if (!legs.ok()) return legs.status();
+  gait::Result<gait::CycleAnalysis> a = gait::analyze_cycle(walker, *legs);
+  if (!a.ok()) return a.status();
+  gait::BakeOptions o;
+  // A small box (5 x 5 x 3 x 3 = 225 samples, ~50 KB): enough valid samples
+  // for the controller to steer, small enough for the fuzzer to mutate.
+  o.box.turn = {-0.8f, 0.8f, 5};
+  o.box.stride = {0.3f, 1.5f, 5};
+  o.box.facing = {-0.6f, 0.6f, 3};
+  o.box.cadence = {0.8f, 1.25f, 3};
+  o.box.refine_levels = 0;
+  o.threads = 1;
+  gait::Result<gait::BakeResult> b = gait::bake(a->cycle, o);
+  if (!b.ok()) return b.status();
+  return b->asset;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: gait_make_fuzz_seeds OUT_DIR SOURCE_DIR [DATA_DIR]\n";
+    return 2;
+  }
+  const fs::path out = argv[1];
+  const fs::path source = argv[2];
+  fs::path data = argc > 3 ? fs::path(argv[3]) : fs::path();
+  if (const char* env = std::getenv("GAIT_TEST_DATA"); env && *env) data = env;
+  for (const char* d : {"bvh", "gltf", "asset", "controller"}) fs::create_directories(out / d);
+
+  // BVH.
+  write_text(out / "bvh" / "tiny.bvh", kTinyBvh);
+  write_text(out / "bvh" / "zup_biped_cm.bvh", zup_biped_bvh());
+  // glTF.
+  write_text(out / "gltf" / "one_joint.gltf", kOneJointGltf);
+  write_text(out / "gltf" / "two_joint.gltf", two_joint_gltf());
+  const gait::Character walker = gait::builtin_character();
+  export_seed(walker, out / "gltf" / "builtin_walker_nomesh.glb", false);
+  export_seed(walker, out / "gltf" / "builtin_walker.glb", true);
+  // Assets.
+  std::error_code ec;
+  fs::copy_file(source / "tests" / "data" / "asset_v1_small.gait",
+                out / "asset" / "asset_v1_small.gait", fs::copy_options::overwrite_existing, ec);
+  if (ec) fail("copy asset_v1_small.gait: " + ec.message());
+  auto asset = bake_builtin();
+  if (!asset.ok()) {
+    fail("bake: " + asset.status().to_string());
+  } else {
+    for (const fs::path& p : {out / "asset" / "builtin_small.gait", out / "builtin_small.gait"}) {
+      const gait::Status s = gait::write_motion_asset(**asset, p.string());
+      if (!s.ok()) fail("write " + p.string() + ": " + s.to_string());
+    }
+  }
+  write_controller_seeds(out / "controller");
+
+  // Shared data: copies, cut-down BVH files, meshless re-exports.
+  if (data.empty() || !fs::is_directory(data)) {
+    std::cerr << "make_fuzz_seeds: no shared data (../shared/data or GAIT_TEST_DATA); "
+                 "only generated seeds written\n";
+  } else {
+    for (const auto& e : fs::directory_iterator(data / "bvh")) {
+      if (e.path().extension() != ".bvh") continue;
+      fs::copy_file(e.path(), out / "bvh" / e.path().filename(),
+                    fs::copy_options::overwrite_existing, ec);
+      if (ec) fail("copy " + e.path().string() + ": " + ec.message());
+      const std::string stem = e.path().stem().string();
+      const std::string text = read_text(e.path());
+      write_text(out / "bvh" / (stem + "_3frames.bvh"), cut_bvh(text, 3));
+    }
+    for (const auto& e : fs::directory_iterator(data / "gltf")) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".glb" && ext != ".gltf") continue;
+      fs::copy_file(e.path(), out / "gltf" / e.path().filename(),
+                    fs::copy_options::overwrite_existing, ec);
+      if (ec) fail("copy " + e.path().string() + ": " + ec.message());
+      gait::Result<gait::Character> c = gait::import_character(e.path().string());
+      if (!c.ok()) {
+        fail("import " + e.path().string() + ": " + c.status().to_string());
+        continue;
+      }
+      export_seed(*c, out / "gltf" / (e.path().stem().string() + "_nomesh.glb"), false);
+    }
+  }
+  if (g_failures) return 1;
+  std::cout << "fuzz seeds written to " << out << "\n";
+  return 0;
+}
