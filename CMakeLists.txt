@@ -41,3 +41,6 @@ if(GAIT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# Install rules and the find_package(gait) / pkg-config packages (issue 7).
+include(cmake/GaitInstall.cmake)

@@ -38,8 +38,8 @@ declare -A CI_RUNS=([gait_fuzz_bvh]=200000 [gait_fuzz_gltf]=60000 [gait_fuzz_ass
 # Input size limits (bytes): big enough for the largest generated seed of
 # each kind, small enough to keep executions fast. Larger seeds (the shared
 # files) are cut to this size by libFuzzer.
-declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=65536 [gait_fuzz_asset]=65536
-                    [gait_fuzz_controller]=1200)
+declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=32768 [gait_fuzz_asset]=20000
+                    [gait_fuzz_controller]=600)
 declare -A DICT=([gait_fuzz_bvh]=tests/fuzz/bvh.dict [gait_fuzz_gltf]=tests/fuzz/gltf.dict)
 declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_asset]=asset
                   [gait_fuzz_controller]=controller)

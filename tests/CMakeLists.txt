@@ -19,6 +19,9 @@ if(GAIT_INTEGRATION_TESTS)
   gtest_discover_tests(gait_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 
+add_subdirectory(install)
+add_subdirectory(gltf_validator)
+
 if(GAIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -129,13 +129,13 @@ typedef struct gait_error {
  * GAIT_RESULT_INVALID_ARGUMENT. `alloc` returns memory aligned for any type
  * (as malloc does) or NULL (the call then fails with
  * GAIT_RESULT_OUT_OF_MEMORY); `free` never receives NULL.
- * What goes through them: every allocation the C layer makes for the object
- * (the handle and its state). The C++ core's own containers (the asset's
- * samples and search tree, a controller's pose arrays) still use C++
- * operator new, because the C++ SDK takes no allocator yet. Ticks and
- * queries allocate nothing through these hooks. `user_data` must stay valid
- * until the object (and, for an asset, every controller made from it) is
- * destroyed. */
+ * What goes through them: the handle and everything the C layer keeps for
+ * the object. What does not: the C++ core's own containers (the asset's
+ * cycle, samples and search tree, a controller's pose arrays), which use C++
+ * operator new because the C++ SDK takes no allocator yet, and the
+ * short-lived strings of error messages. Ticks and queries allocate nothing
+ * through the hooks. `user_data` must stay valid until the object (and, for
+ * an asset, every controller made from it) is destroyed. */
 typedef struct gait_allocator {
   void* (*alloc)(size_t size, void* user_data);
   void (*free)(void* ptr, void* user_data);
@@ -303,9 +303,11 @@ GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asse
 /* Imports desc->source_path (or the built-in walker), detects the legs,
  * analyses the cycle, bakes the box on desc->threads threads and builds the
  * index. Seconds to minutes: the default box has 74100 samples; a 9x9x5x3 box
- * takes about a second on two cores. Errors: as gait_asset_load(), plus
- * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR,
- * UNSUPPORTED (file type), INVALID_ARGUMENT (a box axis or the legs spec). */
+ * takes well under a second on two cores. Errors: as gait_asset_load(), plus
+ * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR (a
+ * malformed glTF/BVH file or legs spec), UNSUPPORTED (file type),
+ * INVALID_ARGUMENT (a box axis, threads < 0, bvh_scale < 0, an unknown
+ * bvh_up), OUT_OF_RANGE (refine_levels > 8, an index option). */
 GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asset** out,
                                      gait_error* err);
 
@@ -370,6 +372,38 @@ GAIT_API gait_result gait_asset_get_joint_parents(const gait_asset* asset, int32
 GAIT_API gait_result gait_asset_get_rest_pose(const gait_asset* asset, gait_transform* out,
                                               int32_t capacity, int32_t* out_count,
                                               gait_error* err);
+
+/* What a deformation does to the character. */
+typedef struct gait_outcome {
+  float speed_along;   /* m/s along the body's facing */
+  float speed_across;  /* m/s to the body's left */
+  float turn_rate;     /* rad/s of the path; + = left */
+  float facing_offset; /* rad, body yaw relative to the path */
+} gait_outcome;
+
+typedef enum gait_discard_reason {
+  GAIT_DISCARD_NONE = 0,       /* valid */
+  GAIT_DISCARD_IK = 1,         /* feet out of reach or drifting */
+  GAIT_DISCARD_CONTINUITY = 2, /* a leg joint jumps */
+  GAIT_DISCARD_COLLISION = 3,  /* the legs interpenetrate */
+  GAIT_DISCARD_FORCE_32 = 0x7fffffff
+} gait_discard_reason;
+
+/* One baked quality sample: a point of the parameter box and its verdict. */
+typedef struct gait_sample {
+  gait_params params;
+  gait_outcome outcome;
+  float quality;              /* [0, 1]; 0 when discarded */
+  gait_discard_reason reason; /* GAIT_DISCARD_NONE = valid */
+  int32_t indexed;            /* 1 = valid and quality >= min_quality: controllers use it */
+} gait_sample;
+
+/* Every sample of the asset (grid first, cadence fastest, then the
+ * refinement samples), e.g. to draw the valid region. Buffer rule: see
+ * gait_asset_get_joint_parents. */
+GAIT_API gait_result gait_asset_get_samples(const gait_asset* asset, gait_sample* out,
+                                            int32_t capacity, int32_t* out_count,
+                                            gait_error* err);
 
 /* ---- the valid envelope: what the character can really walk ------------- */
 /* Answers come from the asset's samples that are valid with quality >=

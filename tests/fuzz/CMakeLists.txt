@@ -35,18 +35,18 @@ message(STATUS "Gait fuzz harnesses: ${GAIT_FUZZ_ENGINE}")
 add_executable(gait_make_fuzz_seeds make_fuzz_seeds.cpp)
 target_link_libraries(gait_make_fuzz_seeds PRIVATE gait_offline)
 add_custom_command(
-  OUTPUT ${GAIT_FUZZ_SEED_DIR}/builtin_small.gait
+  OUTPUT ${GAIT_FUZZ_SEED_DIR}/controller.gait
   COMMAND gait_make_fuzz_seeds ${GAIT_FUZZ_SEED_DIR} ${PROJECT_SOURCE_DIR} ${GAIT_FUZZ_DATA_DIR}
   DEPENDS gait_make_fuzz_seeds ${PROJECT_SOURCE_DIR}/tests/data/asset_v1_small.gait
   COMMENT "Writing the fuzz seed corpora to ${GAIT_FUZZ_SEED_DIR}")
-add_custom_target(gait_fuzz_seeds ALL DEPENDS ${GAIT_FUZZ_SEED_DIR}/builtin_small.gait)
+add_custom_target(gait_fuzz_seeds ALL DEPENDS ${GAIT_FUZZ_SEED_DIR}/controller.gait)
 
 # ---- harnesses --------------------------------------------------------------
 function(gait_add_fuzzer name seeds)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE gait_offline)
   target_compile_definitions(${name} PRIVATE
-    GAIT_FUZZ_DEFAULT_ASSET="${GAIT_FUZZ_SEED_DIR}/builtin_small.gait")
+    GAIT_FUZZ_DEFAULT_ASSET="${GAIT_FUZZ_SEED_DIR}/controller.gait")
   if(GAIT_FUZZ_ENGINE STREQUAL "libfuzzer")
     set(flags -fsanitize=fuzzer)
     if(NOT GAIT_SANITIZE)

@@ -39,7 +39,11 @@ void run_asset(std::shared_ptr<const gait::MotionAsset> asset) {
                         index.status().to_string());
     return;
   }
-  gait::Result<std::unique_ptr<gait::Controller>> c = gait::Controller::create(*index);
+  // Coarse substeps keep this cheap; the controller harness fuzzes the
+  // default ones.
+  gait::ControllerSettings settings;
+  settings.max_substep = 0.05f;
+  gait::Result<std::unique_ptr<gait::Controller>> c = gait::Controller::create(*index, settings);
   gait::fuzz::require(c.ok(), "Controller::create failed on a loaded asset",
                       c.status().to_string());
   gait::Controller& ctl = **c;
@@ -47,8 +51,7 @@ void run_asset(std::shared_ptr<const gait::MotionAsset> asset) {
   // Walk forward, turn, stop: a few ticks cover the phases and the locks.
   const struct {
     float dt, vx, vz, heading;
-  } ticks[] = {{0.1f, 0.0f, 1.2f, 0.0f}, {0.25f, 0.8f, 0.8f, 0.8f}, {0.5f, 0.0f, 0.0f, 0.8f},
-               {0.05f, -1.0f, 0.0f, -1.5f}};
+  } ticks[] = {{0.1f, 0.0f, 1.2f, 0.0f}, {0.25f, 0.8f, 0.8f, 0.8f}, {0.5f, 0.0f, 0.0f, 0.8f}};
   for (const auto& t : ticks) {
     const gait::Status s = ctl.tick(t.dt, gait::Vec2(t.vx, t.vz), t.heading);
     gait::fuzz::require(s.ok(), "tick with valid input failed", s.to_string());

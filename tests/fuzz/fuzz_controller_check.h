@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fuzz_check.h"
+#include "fuzz_input.h"
 #include "gait/runtime/controller.h"
 
 namespace gait::fuzz {
@@ -35,6 +36,14 @@ inline void check_controller(const Controller& c, const char* where) {
   require(std::isfinite(c.speed()) && c.speed() >= 0.0f, "bad speed", w);
   require(std::isfinite(c.stopping_distance()) && c.stopping_distance() >= 0.0f,
           "bad stopping distance", w);
+}
+
+inline void apply_setup(uint8_t byte, ControllerSettings* s) {
+  const Setup setup = decode_setup(byte);
+  s->mode = static_cast<ControllerMode>(setup.mode);
+  s->max_speed = setup.max_speed;
+  s->max_substep = setup.max_substep;
+  s->max_tick = setup.max_tick;
 }
 
 }  // namespace gait::fuzz

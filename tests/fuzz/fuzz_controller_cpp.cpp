@@ -12,7 +12,7 @@
 //   reset puts it standing at the origin.
 //
 // The asset is the small bake the seed generator writes
-// ($GAIT_FUZZ_ASSET, else the build's fuzz/builtin_small.gait).
+// ($GAIT_FUZZ_ASSET, else the build's fuzz/seeds/controller.gait).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -76,15 +76,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gait::fuzz::ByteReader in(data, size);
   gait::ControllerSettings settings;
   const uint8_t setup = in.byte();
-  settings.mode = static_cast<gait::ControllerMode>(setup % 3);
-  settings.max_speed = (setup & 4) ? 1.5f : 0.0f;
+  gait::fuzz::apply_setup(setup, &settings);
   auto created = gait::Controller::create(index, settings);
   require(created.ok(), "Controller::create", created.status().to_string());
   gait::Controller& c = **created;
   gait::fuzz::check_controller(c, "create");
+  gait::Vec2 start(0.0f);
+  if (setup & 64) {
+    // The C API's start pose; here a teleport right after creation.
+    const float x = in.f32(), z = in.f32(), heading = in.f32();
+    if (!c.teleport(gait::Vec2(x, z), heading).ok()) return 0;
+    start = gait::Vec2(x, z);
+    gait::fuzz::check_controller(c, "start teleport");
+  }
 
-  constexpr int kMaxOps = 64;  // bounds the time per input
-  for (int op_count = 0; op_count < kMaxOps && !in.empty(); ++op_count) {
+  for (int op_count = 0; op_count < gait::fuzz::kMaxOps && !in.empty(); ++op_count) {
     const int op = in.byte() % 4;
     if (op == static_cast<int>(gait::fuzz::Op::kReset)) {
       c.reset();

@@ -3,9 +3,18 @@
 // (random float bit patterns are mostly huge or tiny). The seed generator
 // (make_fuzz_seeds.cpp) writes the same encoding.
 //
-// Input = settings byte, then ops until the bytes run out:
-//   op byte % 4: 0, 1 tick(dt, vx, vz, heading)   2 reset()
-//                3 teleport(x, z, heading)
+// Input = setup byte, then up to kMaxOps ops until the bytes run out.
+// Setup byte: bits 0-1 mode (0 Gait, 1 B0, 2 B1, 3 Gait), bit 2 max_speed
+// 1.5 m/s (else none), bits 3-4 max_substep 1/60 (the default), 1/30, 0.1 or
+// 0.25 s, bit 5 max_tick 0.1 s (else the default 0.5 s), bit 6: a start
+// pose (x, z, heading: three floats) follows (the C API's desc start
+// position; the C++ harness teleports there). The coarser substeps are
+// valid settings too, and keep long ticks cheap to fuzz.
+// Ops:
+//   op byte % 4: 0, 1 tick(dt, vx, vz, heading) (1 = gait_controller_tick_batch
+//                in the C harness)   2 reset()   3 teleport(x, z, heading)
+//   op byte >> 2: the C harness's error buffer (bits 0-1 capacity 256, 0, 1
+//                or 7 bytes, bit 2 NULL message); the C++ harness ignores it
 // and each float argument is a selector byte followed by its payload:
 //   selector % 16:  0 raw IEEE bits (4 bytes)    1..6 int16 / 1000 (2 bytes)
 //                   7 NaN   8 +inf   9 -inf      10 +-1e30 (sign: bit 4)
@@ -39,6 +48,29 @@ enum class FloatKind : uint8_t {
 };
 
 enum class Op : uint8_t { kTick = 0, kReset = 2, kTeleport = 3 };
+
+// Ops per input: bounds the time of one execution (a 0.5 s tick at the
+// default substep is 30 substeps).
+inline constexpr int kMaxOps = 32;
+
+// The controller settings a setup byte selects (the C harness maps the same
+// fields onto gait_controller_desc).
+struct Setup {
+  int mode = 0;           // 0 Gait, 1 baseline B0, 2 baseline B1
+  float max_speed = 0.0f;
+  float max_substep = 1.0f / 60.0f;
+  float max_tick = 0.5f;
+};
+
+inline Setup decode_setup(uint8_t b) {
+  static constexpr float kSubsteps[4] = {1.0f / 60.0f, 1.0f / 30.0f, 0.1f, 0.25f};
+  Setup s;
+  s.mode = (b & 3) == 3 ? 0 : (b & 3);
+  s.max_speed = (b & 4) ? 1.5f : 0.0f;
+  s.max_substep = kSubsteps[(b >> 3) & 3];
+  s.max_tick = (b & 32) ? 0.1f : 0.5f;
+  return s;
+}
 
 class ByteReader {
  public:

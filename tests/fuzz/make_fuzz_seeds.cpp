@@ -2,14 +2,16 @@
 //
 //   <out>/bvh/         tiny hand-written BVH files, the shared CMU clips cut
 //                      to their first frames, and the shared files themselves
-//   <out>/gltf/        small .glb/.gltf files exported from the built-in walker
-//                      and from the shared glTF characters (no mesh), tiny
-//                      hand-written documents, and the shared files themselves
-//   <out>/asset/       the frozen tests/data/asset_v1_small.gait and a small
-//                      bake of the built-in walker
+//   <out>/gltf/        small .glb files exported from the built-in walker and
+//                      from the shared glTF characters (resampled coarsely,
+//                      no mesh), tiny hand-written documents, and the shared
+//                      files themselves
+//   <out>/asset/       the frozen tests/data/asset_v1_small.gait and small
+//                      bakes (18 samples, 8 fps) of the built-in walker and
+//                      of the shared CMU walk
 //   <out>/controller/  input sequences for the controller harnesses
 //                      (encoding: fuzz_input.h)
-//   <out>/builtin_small.gait  the asset the controller harnesses drive
+//   <out>/controller.gait     the asset the controller harnesses drive
 //
 // The shared data (../shared/data, or $GAIT_TEST_DATA) is read from where it
 // lives and copied only into <out>, never into the repository. Without it the
@@ -258,6 +260,12 @@ void write_controller_seeds(const fs::path& dir) {
     for (int i = 0; i < 20; ++i) o.tick(1.0f / 30.0f, 0.0f, -1.2f, 3.14159f);
     write_bytes(dir / "curve_sidestep_turn", o.bytes());
   }
+  {
+    Ops o(0x38);  // coarse substeps (0.25 s) and max_tick 0.1 s
+    for (int i = 0; i < 10; ++i) o.tick(0.3f, 0.5f, 1.0f, 0.4f);
+    o.tick(0.05f, 0.0f, 0.0f, 0.0f);
+    write_bytes(dir / "coarse_substeps", o.bytes());
+  }
   for (uint8_t mode : {1, 2, 4 + 0}) {
     Ops o(mode);  // the baselines, and a speed cap
     for (int i = 0; i < 30; ++i) o.tick(0.05f, 0.3f, 2.5f, 0.1f);
@@ -315,24 +323,53 @@ void write_controller_seeds(const fs::path& dir) {
 
 // ---------------------------------------------------------------- asset ----
 
-gait::Result<std::shared_ptr<const gait::MotionAsset>> bake_builtin() {
-  const gait::Character walker = gait::builtin_character();
-  gait::Result<gait::LegMap> legs = gait::detect_leg_map(walker.skeleton);
+// A bake of a character's cycle resampled at `fps`, on a small box: `full`
+// = 5 x 5 x 3 x 3 = 225 samples (enough for the controller to steer), else
+// 3 x 3 x 1 x 2 = 18 (a file small enough to mutate quickly).
+gait::Result<std::shared_ptr<const gait::MotionAsset>> bake_small(const gait::Character& ch,
+                                                                   float fps, bool full) {
+  gait::Result<gait::LegMap> legs = gait::detect_leg_map(ch.skeleton);
   if (!legs.ok()) return legs.status();
-  gait::Result<gait::CycleAnalysis> a = gait::analyze_cycle(walker, *legs);
+  gait::CycleAnalysisOptions ao;
+  ao.target_fps = fps;
+  gait::Result<gait::CycleAnalysis> a = gait::analyze_cycle(ch, *legs, ao);
   if (!a.ok()) return a.status();
   gait::BakeOptions o;
-  // A small box (5 x 5 x 3 x 3 = 225 samples, ~50 KB): enough valid samples
-  // for the controller to steer, small enough for the fuzzer to mutate.
-  o.box.turn = {-0.8f, 0.8f, 5};
-  o.box.stride = {0.3f, 1.5f, 5};
-  o.box.facing = {-0.6f, 0.6f, 3};
-  o.box.cadence = {0.8f, 1.25f, 3};
+  const int n = full ? 5 : 3;
+  o.box.turn = {-0.8f, 0.8f, n};
+  o.box.stride = {0.3f, 1.5f, n};
+  o.box.facing = {-0.5f, 0.5f, full ? 3 : 1};
+  o.box.cadence = {0.8f, 1.25f, full ? 3 : 2};
   o.box.refine_levels = 0;
   o.threads = 1;
   gait::Result<gait::BakeResult> b = gait::bake(a->cycle, o);
   if (!b.ok()) return b.status();
   return b->asset;
+}
+
+// Samples a ParamIndex would use (valid, quality >= the default 0.5).
+int qualifying(const gait::MotionAsset& a) {
+  int n = 0;
+  for (const gait::QualitySample& q : a.samples())
+    n += q.reason == gait::DiscardReason::kNone && q.quality >= 0.5f;
+  return n;
+}
+
+void write_asset(const gait::MotionAsset& a, const fs::path& p) {
+  const gait::Status s = gait::write_motion_asset(a, p.string());
+  if (!s.ok()) fail("write " + p.string() + ": " + s.to_string());
+}
+
+void copy_into(const fs::path& from, const fs::path& to) {
+  // The shared files are read-only; the copy must stay replaceable.
+  std::error_code ec;
+  fs::remove(to, ec);
+  fs::copy_file(from, to, ec);
+  if (ec) {
+    fail("copy " + from.string() + ": " + ec.message());
+    return;
+  }
+  fs::permissions(to, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::add, ec);
 }
 
 }  // namespace
@@ -354,23 +391,69 @@ int main(int argc, char** argv) {
   // glTF.
   write_text(out / "gltf" / "one_joint.gltf", kOneJointGltf);
   write_text(out / "gltf" / "two_joint.gltf", two_joint_gltf());
-  const gait::Character walker = gait::builtin_character();
-  export_seed(walker, out / "gltf" / "builtin_walker_nomesh.glb", false);
-  export_seed(walker, out / "gltf" / "builtin_walker.glb", true);
-  // Assets.
-  std::error_code ec;
-  fs::copy_file(source / "tests" / "data" / "asset_v1_small.gait",
-                out / "asset" / "asset_v1_small.gait", fs::copy_options::overwrite_existing, ec);
-  if (ec) fail("copy asset_v1_small.gait: " + ec.message());
-  auto asset = bake_builtin();
-  if (!asset.ok()) {
-    fail("bake: " + asset.status().to_string());
-  } else {
-    for (const fs::path& p : {out / "asset" / "builtin_small.gait", out / "builtin_small.gait"}) {
-      const gait::Status s = gait::write_motion_asset(**asset, p.string());
-      if (!s.ok()) fail("write " + p.string() + ": " + s.to_string());
+  {
+    // The built-in walker at its shortest (8 frames), without a mesh and with
+    // a one-triangle mesh (the real one is ~400 KB).
+    gait::WalkerOptions wo;
+    wo.frames = 8;
+    gait::Character walker = gait::make_builtin_walker(wo);
+    export_seed(walker, out / "gltf" / "builtin_walker_8frames.glb", false);
+    gait::SkinnedMesh m;
+    m.positions = {gait::Vec3(0.0f, 1.0f, 0.0f), gait::Vec3(0.2f, 1.0f, 0.0f),
+                   gait::Vec3(0.0f, 1.2f, 0.0f)};
+    m.normals.assign(3, gait::Vec3(0.0f, 0.0f, 1.0f));
+    m.joints = {glm::u16vec4(0, 1, 0, 0), glm::u16vec4(0, 0, 0, 0), glm::u16vec4(1, 0, 0, 0)};
+    m.weights = {gait::Vec4(0.5f, 0.5f, 0.0f, 0.0f), gait::Vec4(1.0f, 0.0f, 0.0f, 0.0f),
+                 gait::Vec4(1.0f, 0.0f, 0.0f, 0.0f)};
+    m.indices = {0, 1, 2};
+    m.inverse_bind.assign(walker.skeleton.joint_count(), gait::Mat4(1.0f));
+    walker.mesh = m;
+    export_seed(walker, out / "gltf" / "builtin_walker_8frames_triangle.glb", true);
+  }
+  // Assets. The controller harnesses drive the one with the most qualifying
+  // samples: the CMU walk when the shared data is there, else the built-in
+  // walker, else the frozen file.
+  copy_into(source / "tests" / "data" / "asset_v1_small.gait", out / "asset" / "asset_v1_small.gait");
+  std::shared_ptr<const gait::MotionAsset> drive;
+  std::string drive_name = "asset_v1_small.gait";
+  int drive_count = 0;
+  auto consider = [&](const gait::Result<std::shared_ptr<const gait::MotionAsset>>& a,
+                      const std::string& name) {
+    if (!a.ok()) {
+      fail("bake " + name + ": " + a.status().to_string());
+      return;
+    }
+    if (qualifying(**a) > drive_count) {
+      drive = *a;
+      drive_name = name;
+      drive_count = qualifying(**a);
+    }
+  };
+  // Small files for the asset harness (its inputs are capped at 16 KB).
+  auto small = [&](const gait::Character& ch, const std::string& name) {
+    auto a = bake_small(ch, 8.0f, false);
+    if (a.ok()) write_asset(**a, out / "asset" / name);
+    else fail("bake " + name + ": " + a.status().to_string());
+  };
+  small(gait::builtin_character(), "builtin_8fps_18samples.gait");
+  consider(bake_small(gait::builtin_character(), 15.0f, true), "builtin_15fps_225samples.gait");
+  const fs::path cmu = data / "bvh" / "cmu_02_01_walk.bvh";
+  if (!data.empty() && fs::exists(cmu)) {
+    gait::Result<gait::Character> c = gait::import_character(cmu.string());
+    if (c.ok()) {
+      small(*c, "cmu_02_01_8fps_18samples.gait");
+      consider(bake_small(*c, 15.0f, true), "cmu_02_01_15fps_225samples.gait");
+    } else {
+      fail("import " + cmu.string() + ": " + c.status().to_string());
     }
   }
+  if (drive) {
+    write_asset(*drive, out / "controller.gait");
+  } else {
+    copy_into(source / "tests" / "data" / "asset_v1_small.gait", out / "controller.gait");
+  }
+  std::cout << "controller harness asset: " << drive_name << " (" << drive_count
+            << " qualifying samples)\n";
   write_controller_seeds(out / "controller");
 
   // Shared data: copies, cut-down BVH files, meshless re-exports.
@@ -380,9 +463,7 @@ int main(int argc, char** argv) {
   } else {
     for (const auto& e : fs::directory_iterator(data / "bvh")) {
       if (e.path().extension() != ".bvh") continue;
-      fs::copy_file(e.path(), out / "bvh" / e.path().filename(),
-                    fs::copy_options::overwrite_existing, ec);
-      if (ec) fail("copy " + e.path().string() + ": " + ec.message());
+      copy_into(e.path(), out / "bvh" / e.path().filename());
       const std::string stem = e.path().stem().string();
       const std::string text = read_text(e.path());
       write_text(out / "bvh" / (stem + "_3frames.bvh"), cut_bvh(text, 3));
@@ -390,15 +471,16 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::directory_iterator(data / "gltf")) {
       const std::string ext = e.path().extension().string();
       if (ext != ".glb" && ext != ".gltf") continue;
-      fs::copy_file(e.path(), out / "gltf" / e.path().filename(),
-                    fs::copy_options::overwrite_existing, ec);
-      if (ec) fail("copy " + e.path().string() + ": " + ec.message());
-      gait::Result<gait::Character> c = gait::import_character(e.path().string());
+      copy_into(e.path(), out / "gltf" / e.path().filename());
+      // Resampled coarsely (about 8 frames) and without the mesh: ~10 KB.
+      gait::ImportOptions io;
+      io.gltf.sample_fps = e.path().stem() == "CesiumMan" ? 4.0f : 8.0f;
+      gait::Result<gait::Character> c = gait::import_character(e.path().string(), io);
       if (!c.ok()) {
         fail("import " + e.path().string() + ": " + c.status().to_string());
         continue;
       }
-      export_seed(*c, out / "gltf" / (e.path().stem().string() + "_nomesh.glb"), false);
+      export_seed(*c, out / "gltf" / (e.path().stem().string() + "_coarse_nomesh.glb"), false);
     }
   }
   if (g_failures) return 1;

@@ -218,7 +218,9 @@ TEST(ParamIndexTest, NearestListsTheKNearestInOrder) {
     for (int i = 0; i < count; ++i) {
       EXPECT_EQ(out[i].sample, ref[i].sample) << "rank " << i;
       EXPECT_NEAR(out[i].distance, ref[i].distance, 1e-4 * (1.0 + ref[i].distance));
-      if (i > 0) EXPECT_LE(out[i - 1].distance, out[i].distance);
+      if (i > 0) {
+        EXPECT_LE(out[i - 1].distance, out[i].distance);
+      }
     }
   }
   int count = -1;
@@ -662,7 +664,9 @@ TEST(ParamIndexBuildTest, KeepsTheAssetAndMapsPointsToSamples) {
     const QualitySample& s = asset->samples()[index->sample_of(i)];
     EXPECT_TRUE(s.valid());
     EXPECT_GE(s.quality, 0.5f);
-    if (i > 0) EXPECT_LT(index->sample_of(i - 1), index->sample_of(i));
+    if (i > 0) {
+      EXPECT_LT(index->sample_of(i - 1), index->sample_of(i));
+    }
   }
 }
 

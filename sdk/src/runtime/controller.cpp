@@ -161,22 +161,45 @@ void Controller::update_target(Vec2 velocity, float heading) {
   ParamMatch m;
   if (!index_->find({want}, &m).ok() || m.sample < 0) return;
   const QualitySample& q = asset_->samples()[m.sample];
-  // The sample anchors a neighbourhood the bake found valid; inside half a
-  // grid step of it, solve for the parameters that give the desired motion.
+  // The sample anchors a neighbourhood the bake found valid: between it and
+  // a grid neighbour that is valid too, solve for the parameters that give
+  // the desired motion exactly; toward an invalid (or unknown) neighbour,
+  // stay on the sample.
   const ParamBox& box = asset_->box();
-  auto half_step = [](const ParamAxis& a) {
-    return a.count > 1 ? 0.5f * (a.max - a.min) / (a.count - 1) : 0.0f;
-  };
+  const auto samples = asset_->samples();
   const Cycle& c = asset_->cycle();
   const float cad = q.params.cadence;
   DeformParams t = q.params;
   const float s_exact = cad > 0.0f && v0_ > 0.0f ? speed / (cad * v0_) : q.params.stride;
   const float turn_exact = turn_rate * c.duration() / std::max(cad, 1e-3f);
-  const float hs = half_step(box.stride), ht = half_step(box.turn), hf = half_step(box.facing);
-  t.stride = std::clamp(s_exact, q.params.stride - hs, q.params.stride + hs);
-  t.stride = std::max(t.stride, 0.0f);
-  t.turn = std::clamp(turn_exact, q.params.turn - ht, q.params.turn + ht);
-  t.facing = std::clamp(facing, q.params.facing - hf, q.params.facing + hf);
+  float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f};  // turn, stride, facing
+  if (m.sample < box.grid_count()) {
+    int idx = m.sample;
+    const int ic = idx % box.cadence.count;
+    idx /= box.cadence.count;
+    const int ifc = idx % box.facing.count;
+    idx /= box.facing.count;
+    const int is = idx % box.stride.count;
+    const int it = idx / box.stride.count;
+    const ParamAxis* axes[3] = {&box.turn, &box.stride, &box.facing};
+    const int at[3] = {it, is, ifc};
+    for (int axis = 0; axis < 3; ++axis) {
+      const ParamAxis& ax = *axes[axis];
+      if (ax.count < 2) continue;
+      const float step = (ax.max - ax.min) / (ax.count - 1);
+      for (int dir : {-1, 1}) {
+        int nb[3] = {at[0], at[1], at[2]};
+        nb[axis] += dir;
+        if (nb[axis] < 0 || nb[axis] >= ax.count) continue;
+        const QualitySample& n = samples[box.grid_index(nb[0], nb[1], nb[2], ic)];
+        if (!n.valid() || n.quality < index_->options().min_quality) continue;
+        (dir < 0 ? lo[axis] : hi[axis]) = step;
+      }
+    }
+  }
+  t.turn = std::clamp(turn_exact, q.params.turn - lo[0], q.params.turn + hi[0]);
+  t.stride = std::max(0.0f, std::clamp(s_exact, q.params.stride - lo[1], q.params.stride + hi[1]));
+  t.facing = std::clamp(facing, q.params.facing - lo[2], q.params.facing + hi[2]);
   target_ = t;
   quality_ = q.quality;
 }
@@ -192,6 +215,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     }
   } else {
     state_ = LocomotionState::kWalking;
+    has_stop_target_ = false;
   }
   since_query_ += h;
   if (state_ == LocomotionState::kStanding) {
@@ -228,6 +252,22 @@ void Controller::step(float h, Vec2 velocity, float heading) {
 
   const Cycle& c = asset_->cycle();
   const float n = static_cast<float>(c.frame_count);
+  if (state_ == LocomotionState::kStopping && has_stop_target_) {
+    // Fit the last step: the source root covers `src` metres from here to
+    // the stand frame; scale it to the distance left.
+    const float left = circular_span(u_, stand_at_, n);
+    const RootFrame a = sample_root(c, u_);
+    RootFrame b = sample_root(c, std::fmod(u_ + left, n));
+    if (u_ + left >= n) {
+      b.x += c.root[c.frame_count].x - c.root[0].x;
+      b.z += c.root[c.frame_count].z - c.root[0].z;
+    }
+    const float src = std::hypot(b.x - a.x, b.z - a.z);
+    const float need = glm::length(stop_target_ - path_.position);
+    if (src > 1e-3f)
+      params_.stride = std::clamp(need / src, 0.0f, std::max(1.5f * params_.stride, 0.5f));
+    target_.stride = params_.stride;
+  }
   float du = h * params_.cadence * c.fps;
   if (state_ == LocomotionState::kStopping) {
     const float left = circular_span(u_, stand_at_, n);

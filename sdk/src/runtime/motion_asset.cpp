@@ -112,10 +112,20 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
   // collision-free by definition, with room to spare.
   constexpr float kClearance = 0.01f;
   float k_scale = 1.0f;
-  for (int f = 0; f < n; ++f) {
-    Vec3 pl[4], pr[4];
+  // Between frames too (the run time samples the cycle anywhere): four
+  // sub-frames per frame, positions interpolated.
+  for (int f4 = 0; f4 < 4 * n; ++f4) {
+    const int f = f4 / 4;
+    const float w = (f4 % 4) / 4.0f;
+    Vec3 pl[4], pr[4], nl[4], nr[4];
     segment_points(f, 0, pl);
     segment_points(f, 1, pr);
+    segment_points((f + 1) % n, 0, nl);
+    segment_points((f + 1) % n, 1, nr);
+    for (int k = 0; k < 4; ++k) {
+      pl[k] += (nl[k] - pl[k]) * w;
+      pr[k] += (nr[k] - pr[k]) * w;
+    }
     const LegGeometry& gl = a->legs_[0];
     const LegGeometry& gr = a->legs_[1];
     const float rl[3] = {gl.thigh_radius, gl.shin_radius, gl.foot_radius};

@@ -27,22 +27,31 @@
 namespace gait {
 
 // Why a single exact k-d tree (KDTreeSingleIndex) and not FLANN's randomized
-// forest (KDTreeIndex): measured on 74,100 default-grid outcomes, 4-D, k = 8
-// (tests/bench/param_index_bench.cpp and a scratch comparison), the single
-// tree is exact and the fastest; the randomized trees at checks 32..512
-// returned the true nearest neighbour for only 20..85% of queries, were not
-// faster, and allocate a heap the size of the data set per query
-// (KDTreeIndex::getNeighbors). Its "unlimited checks" mode is not exact
-// either (searchLevelExact over-estimates the bound when a dimension is split
-// twice). A 4-D key is where a single kd-tree is at its best.
+// forest (KDTreeIndex). Measured (scratch comparison, 74,100 grid-shaped 4-D
+// points, k = 8, queries near the data): the single tree is exact and took
+// ~3 us per query; the randomized forest (1 or 4 trees, checks 32..512) found
+// the true nearest neighbour for only 24..85% of queries and took 10 us or
+// more, because KDTreeIndex::getNeighbors allocates a heap and a bitset the
+// size of the data set on every query. For queries far from every sample it
+// was faster at checks = 32 (22 vs 46 us) but right for 18% of them. Its
+// "unlimited checks" mode is not exact either (searchLevelExact adds the
+// squared gap of every split on the path, which over-estimates the bound
+// when a dimension is split twice; 80% right in the same test). A single
+// kd-tree is at its best on a 4-D key, and the controller needs the true
+// nearest valid sample, so: exact, one tree.
 //
 // flann::Index<L2<float>> with KDTreeSingleIndexParams builds exactly this
 // class behind a virtual pointer, but offers only knnSearch(), which fills a
-// KNNResultSet (a std::vector) per call; holding the class directly lets
-// find() pass its own fixed-capacity result set on the stack.
+// KNNResultSet (a std::vector) per call and goes through flann::Matrix
+// outputs; holding the class directly lets find() pass its own
+// fixed-capacity result set that lives on the stack.
 //
-// Leaf size: 16 points per leaf measured ~15% faster than FLANN's default 10
-// and no slower than 32 near the data (see the benchmark).
+// Leaf size, measured with tests/bench/param_index_bench.cpp (instructions
+// per find() under callgrind, since timings on the shared 2-core machine
+// were noisy): leaves of 10/16/32/64 points took 15.3k/15.1k/16.8k/22.0k
+// instructions for controller-like queries and 214k/198k/187k/191k for
+// arbitrary ones; 16 is the best for the usual case and near the best for
+// the worst.
 constexpr int kLeafMaxSize = 16;
 
 struct ParamIndex::Tree {
@@ -253,7 +262,8 @@ Status ParamIndex::nearest(const ParamQuery& query, std::span<ParamMatch> out,
   auto distance = [&](size_t i) { return key_distance_sq(key, &points_[i * 4]); };
   NearestSet set(out.data(), capacity, distance);
   try {
-    // FLANN's checks/eps are ignored by the single-tree search (always exact).
+    // The single tree ignores `checks` (its search is always exact); eps = 0
+    // keeps it from pruning early.
     const flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true);
     tree_->index.findNeighbors(set, key, params);
     // Across the seam: the same query with its facing moved by one period

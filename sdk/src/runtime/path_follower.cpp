@@ -65,7 +65,10 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
   // back, so a path that crosses itself is followed in order).
   float best_d = 1e30f, best_s = 0.0f;
   int best_seg = segment_;
-  for (int i = segment_; i <= std::min(last_seg, segment_ + 2); ++i) {
+  // Only the next segment may take over, and only near the current one's
+  // end: a path that passes close to a later part of itself is not cut short.
+  const bool near_end = glm::length(points_[segment_ + 1] - position) < settings_.lookahead;
+  for (int i = segment_; i <= std::min(last_seg, segment_ + (near_end ? 1 : 0)); ++i) {
     const float t = project(points_[i], points_[i + 1], position);
     const Vec2 q = points_[i] + (points_[i + 1] - points_[i]) * t;
     const float d = glm::length(position - q);
@@ -123,6 +126,7 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
 Status PathFollower::step(Controller& controller, float dt, FollowCommand* command) {
   const FollowCommand cmd = update(controller.position(), controller.stopping_distance());
   if (command) *command = cmd;
+  if (cmd.arrived && points_.size() >= 2) controller.set_stop_target(points_.back());
   return controller.tick(dt, cmd.velocity, cmd.heading);
 }
 

@@ -105,6 +105,10 @@ class Controller {
   const ParamIndex& index() const { return *index_; }
   const MotionAsset& asset() const { return index_->asset(); }
 
+  // Where a stop should end (world x, z): while coming to a stand, the last
+  // step's stride is fitted so the root arrives there. Cleared by walking.
+  void set_stop_target(Vec2 target) { stop_target_ = target; has_stop_target_ = true; }
+
   // Back to the start: standing at the origin facing +Z.
   void reset();
   // Moves the character (standing or not) without walking there; feet unlock.
@@ -135,6 +139,8 @@ class Controller {
   bool locked_[kSideCount] = {false, false};
   FootLock locks_[kSideCount];
   Outcome last_query_{};
+  Vec2 stop_target_{0.0f};
+  bool has_stop_target_ = false;
   float since_query_ = 1e9f;
   // Outputs.
   std::vector<Transform> local_;

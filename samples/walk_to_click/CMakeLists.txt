@@ -1,0 +1,53 @@
+# walk_to_click: the click-to-walk sample (issue 6). Needs GLFW 3.3, Dear
+# ImGui (Debian's libimgui-dev, which has the GLFW and OpenGL 3 backends
+# compiled into libimgui.a), libepoxy and stb; without them it is skipped and
+# the rest of the project still configures.
+find_package(glfw3 3.3 QUIET)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(GAIT_IMGUI QUIET IMPORTED_TARGET imgui)
+  pkg_check_modules(GAIT_EPOXY QUIET IMPORTED_TARGET epoxy)
+endif()
+if(NOT TARGET glfw OR NOT TARGET PkgConfig::GAIT_IMGUI OR NOT TARGET PkgConfig::GAIT_EPOXY)
+  message(STATUS "walk_to_click: skipped (needs GLFW 3.3, Dear ImGui and libepoxy; "
+                 "scripts/install-deps.sh installs them)")
+  return()
+endif()
+
+# The script parser stands alone so it can be tested without a window.
+add_library(walk_to_click_script STATIC script.cpp)
+target_include_directories(walk_to_click_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(walk_to_click_script PUBLIC gait_core)
+target_compile_options(walk_to_click_script PRIVATE ${GAIT_WARNINGS})
+
+add_executable(walk_to_click main.cpp app.cpp app_ui.cpp renderer.cpp walk_session.cpp)
+set_target_properties(walk_to_click PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(walk_to_click PRIVATE
+  walk_to_click_script gait_offline nlohmann_json::nlohmann_json CLI11::CLI11
+  PkgConfig::GAIT_IMGUI glfw PkgConfig::GAIT_EPOXY ${CMAKE_DL_LIBS} Threads::Threads)
+target_compile_options(walk_to_click PRIVATE ${GAIT_WARNINGS})
+
+# Tests. The top level enables testing after the samples are added, so ask
+# for it here too (harmless when it is already on).
+if(GAIT_BUILD_TESTS)
+  enable_testing()
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    # Starts the sample under a private Xvfb, clicks the ground with xdotool
+    # and checks from --state-out that the character reached every target.
+    # Exit 77 = skipped (no X server could be started, outside CI).
+    add_test(NAME walk_to_click_xvfb
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/click_test.py
+                     --exe $<TARGET_FILE:walk_to_click>
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/click_test)
+    set_tests_properties(walk_to_click_xvfb PROPERTIES
+      LABELS sample SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
+  endif()
+  find_package(GTest QUIET)
+  if(TARGET GTest::gtest_main)
+    add_executable(walk_to_click_script_test script_test.cpp)
+    target_link_libraries(walk_to_click_script_test PRIVATE walk_to_click_script GTest::gtest_main)
+    add_test(NAME walk_to_click_script COMMAND walk_to_click_script_test)
+    set_tests_properties(walk_to_click_script PROPERTIES LABELS sample)
+  endif()
+endif()
