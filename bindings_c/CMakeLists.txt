@@ -75,7 +75,7 @@ if(GAIT_BUILD_TESTS)
   file(MAKE_DIRECTORY ${GAIT_C_TEST_TMP})
 
   # The whole flow and every error path, against the shared library.
-  add_executable(gait_c_api_tests tests/c_api_test.c)
+  add_executable(gait_c_api_tests tests/c_api_test.c tests/c_test_support.c)
   gait_c_strict(gait_c_api_tests)
   target_link_libraries(gait_c_api_tests PRIVATE gait_c_shared m)
   target_compile_definitions(gait_c_api_tests PRIVATE
@@ -88,7 +88,7 @@ if(GAIT_BUILD_TESTS)
   add_test(NAME c_api.suite COMMAND gait_c_api_tests)
 
   # One asset, controllers ticked on several threads at once (pthreads).
-  add_executable(gait_c_api_threads_test tests/c_api_threads_test.c)
+  add_executable(gait_c_api_threads_test tests/c_api_threads_test.c tests/c_test_support.c)
   gait_c_strict(gait_c_api_threads_test)
   target_link_libraries(gait_c_api_threads_test PRIVATE gait_c_shared Threads::Threads m)
   add_test(NAME c_api.threads COMMAND gait_c_api_threads_test)

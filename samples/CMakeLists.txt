@@ -1,2 +1,8 @@
 # Samples: see issue 6.
-add_subdirectory(walk_to_click)  # skips itself (with a message) without GLFW, Dear ImGui or epoxy
+# walk_to_click (issue 6) skips itself, with a message, without GLFW, Dear ImGui
+# or epoxy. The top level calls enable_testing() only after adding samples/, so
+# without this line ctest never sees the tests below this folder.
+if(GAIT_BUILD_TESTS)
+  enable_testing()
+endif()
+add_subdirectory(walk_to_click)

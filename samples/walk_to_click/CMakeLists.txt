@@ -27,10 +27,8 @@ target_link_libraries(walk_to_click PRIVATE
   PkgConfig::GAIT_IMGUI glfw PkgConfig::GAIT_EPOXY ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_options(walk_to_click PRIVATE ${GAIT_WARNINGS})
 
-# Tests. The top level enables testing after the samples are added, so ask
-# for it here too (harmless when it is already on).
+# Tests (label "sample").
 if(GAIT_BUILD_TESTS)
-  enable_testing()
   find_package(Python3 COMPONENTS Interpreter QUIET)
   if(Python3_Interpreter_FOUND)
     # Starts the sample under a private Xvfb, clicks the ground with xdotool

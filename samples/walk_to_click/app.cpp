@@ -419,6 +419,7 @@ int App::run() {
     screenshot_requests_.clear();
     if (session_.ready()) {
       clock_ += dt;
+      ready_wall_ += wall_dt;
       ++ready_frames_;
       if (clock_ - last_state_clock >= 1.0f) {
         state_dirty_ = true;
@@ -436,6 +437,9 @@ int App::run() {
     glfwSwapBuffers(window_);
   }
   if (!error_.empty() && !session_.ready()) exit_code = 1;
+  if (ready_frames_ > 0)
+    std::fprintf(stderr, "walk_to_click: %d frames in %.1f s (%.1f ms a frame)\n", ready_frames_,
+                 ready_wall_, 1000.0 * ready_wall_ / ready_frames_);
   close_window();
   return exit_code;
 }

@@ -109,6 +109,7 @@ class App {
   float clock_ = 0.0f;
   float sim_time_ = 0.0f;  // the character's own time (scaled, paused)
   int ready_frames_ = 0;
+  double ready_wall_ = 0.0;  // wall seconds of those frames
   double last_wall_ = 0.0;
   double last_state_write_ = -1e9;
   bool state_dirty_ = true;

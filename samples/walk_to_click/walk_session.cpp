@@ -228,29 +228,39 @@ void WalkSession::clear_path() {
 
 Status WalkSession::update(float dt, float now) {
   if (!ready()) return {StatusCode::kInvalidArgument, "walk session: not started"};
-  if (follower_.has_path()) {
-    GAIT_RETURN_IF_ERROR(follower_.step(*controller_, dt, &command_));
-  } else {
-    // No path: stand (or finish the step) facing where the body faces.
-    command_ = {};
-    command_.arrived = true;
-    command_.heading = settings_.follower.facing ? *settings_.follower.facing
-                                                 : yaw_of(controller_->root_transform().rotation);
-    GAIT_RETURN_IF_ERROR(controller_->tick(dt, Vec2(0.0f), command_.heading));
-  }
-  const Vec2 p = controller_->position();
-  // Progress along the path: a waypoint is passed once the arc length left
-  // is below its own distance to the end; all are when the follower arrived.
-  for (size_t i = 0; i < path_targets_.size(); ++i) {
-    TargetRecord& t = targets_[path_targets_[i]];
-    t.closest = std::min(t.closest, glm::length(p - t.position));
-    if (t.reached_at < 0.0f && follower_.has_path() &&
-        (command_.arrived || command_.remaining < to_end_[i]))
-      t.reached_at = now;
-  }
-  if (glm::length(p - trail_.back()) > 0.05f) {
-    trail_.push_back(p);
-    if (trail_.size() > 6000) trail_.erase(trail_.begin(), trail_.begin() + 1000);
+  if (!(dt >= 0.0f) || !std::isfinite(dt))
+    return {StatusCode::kInvalidArgument, "walk session: dt must be finite and >= 0"};
+  // Steps of at most 1/60 s, whatever the frame rate: the follower re-aims
+  // each step (as in the path-following tests) and the closest approach to
+  // each target is measured every 2 cm or so, not once per slow frame.
+  const int steps = std::max(1, static_cast<int>(std::ceil(dt * 60.0f - 1e-4f)));
+  const float h = dt / steps;
+  for (int k = 0; k < steps; ++k) {
+    if (follower_.has_path()) {
+      GAIT_RETURN_IF_ERROR(follower_.step(*controller_, h, &command_));
+    } else {
+      // No path: stand (or finish the step) facing where the body faces.
+      command_ = {};
+      command_.arrived = true;
+      command_.heading = settings_.follower.facing
+                             ? *settings_.follower.facing
+                             : yaw_of(controller_->root_transform().rotation);
+      GAIT_RETURN_IF_ERROR(controller_->tick(h, Vec2(0.0f), command_.heading));
+    }
+    const Vec2 p = controller_->position();
+    // Progress along the path: a waypoint is passed once the arc length
+    // left is below its own distance to the end; all are on arrival.
+    for (size_t i = 0; i < path_targets_.size(); ++i) {
+      TargetRecord& t = targets_[path_targets_[i]];
+      t.closest = std::min(t.closest, glm::length(p - t.position));
+      if (t.reached_at < 0.0f && follower_.has_path() &&
+          (command_.arrived || command_.remaining < to_end_[i]))
+        t.reached_at = now;
+    }
+    if (glm::length(p - trail_.back()) > 0.05f) {
+      trail_.push_back(p);
+      if (trail_.size() > 6000) trail_.erase(trail_.begin(), trail_.begin() + 1000);
+    }
   }
   return Status::Ok();
 }

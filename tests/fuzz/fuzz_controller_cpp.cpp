@@ -81,12 +81,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   require(created.ok(), "Controller::create", created.status().to_string());
   gait::Controller& c = **created;
   gait::fuzz::check_controller(c, "create");
-  gait::Vec2 start(0.0f);
   if (setup & 64) {
     // The C API's start pose; here a teleport right after creation.
     const float x = in.f32(), z = in.f32(), heading = in.f32();
     if (!c.teleport(gait::Vec2(x, z), heading).ok()) return 0;
-    start = gait::Vec2(x, z);
     gait::fuzz::check_controller(c, "start teleport");
   }
 
