@@ -115,6 +115,14 @@ if(GAIT_BUILD_TESTS)
     add_test(NAME c_api.python_ctypes
       COMMAND ${GAIT_C_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_ctypes.py
               $<TARGET_FILE:gait_c_shared>)
+    if(GAIT_SANITIZE)
+      # An instrumented library in an uninstrumented python: the sanitizer
+      # runtime has to come first; python's own allocations are not ours.
+      execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so
+                      OUTPUT_VARIABLE GAIT_C_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+      set_tests_properties(c_api.python_ctypes PROPERTIES ENVIRONMENT
+        "LD_PRELOAD=${GAIT_C_LIBASAN};ASAN_OPTIONS=detect_leaks=0")
+    endif()
   else()
     message(WARNING "python3 not found: the ctypes test of the C API is not registered")
   endif()
@@ -131,8 +139,13 @@ if(GAIT_BUILD_TESTS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_doc_example.cmake)
   # The link line the doc gives for libgait_c.a works as written, outside
   # CMake.
+  set(GAIT_C_EXTRA_LINK_FLAGS "")
+  if(GAIT_SANITIZE)
+    set(GAIT_C_EXTRA_LINK_FLAGS "-fsanitize=address,undefined")
+  endif()
   add_test(NAME c_api.static_link_line
     COMMAND ${CMAKE_COMMAND} -DCC=${CMAKE_C_COMPILER} -DINCLUDE=${GAIT_C_INCLUDE_DIR}
+            "-DEXTRA_FLAGS=${GAIT_C_EXTRA_LINK_FLAGS}"
             -DARCHIVE=$<TARGET_FILE:gait_c_static>
             -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/examples/doc_example.c
             -DOUT=${GAIT_C_TEST_TMP}/doc_example_cmdline

@@ -9,8 +9,7 @@
 #   bin/gait                   the command-line program
 #   lib/cmake/gait/            gaitConfig.cmake, gaitConfigVersion.cmake,
 #                              gaitTargets.cmake: gait::core, gait::runtime,
-#                              gait::offline, gait::c; gaitCStaticTargets.cmake:
-#                              gait::c_static
+#                              gait::offline, gait::c, gait::c_static
 #   lib/pkgconfig/gait.pc      the C library               (when the C API is built)
 # (lib is CMAKE_INSTALL_LIBDIR.) Everything is relocatable: `cmake --install
 # BUILD --prefix ANYWHERE` gives a working package.
@@ -118,13 +117,8 @@ endfunction()
 # Called below with the default names (bindings_c/ is configured before this
 # file, so its targets exist); if bindings_c/ renames its targets, change that
 # call. A target is installed once however often this is called.
-#
-# The static target may be a real STATIC library (installed and exported with
-# install(TARGETS)) or an IMPORTED one standing for an archive the build
-# makes itself (bindings_c/ merges the C layer and the SDK into one
-# libgait_c.a): install(EXPORT) cannot take an imported target, so its file is
-# installed and gaitCStaticTargets.cmake re-creates gait::c_static from the
-# in-tree target's link interface.
+# Both must be targets this project builds: install(EXPORT) cannot take an
+# IMPORTED target (e.g. one standing for an archive a custom command writes).
 function(gait_install_c_api)
   cmake_parse_arguments(arg "" "SHARED;STATIC;HEADER" "" ${ARGN})
   if(NOT arg_HEADER)
@@ -143,10 +137,12 @@ function(gait_install_c_api)
     endif()
     get_target_property(imported ${target} IMPORTED)
     if(imported)
-      _gait_install_imported_static(${target} ok)
-    else()
-      _gait_install_built_library(${target} ${kind} ok)
+      message(WARNING "GaitInstall: not installing the C API target '${target}': it is IMPORTED;"
+                      " install(EXPORT) needs a library this project builds (the test"
+                      " package.install fails until then).")
+      continue()
     endif()
+    _gait_install_built_library(${target} ${kind} ok)
     if(ok)
       set_property(GLOBAL PROPERTY GAIT_C_INSTALLED_${target} TRUE)
       list(APPEND installed ${target})
@@ -204,52 +200,6 @@ function(_gait_install_built_library target kind out_ok)
           ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT gait_development
           RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT gait_runtime
           INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-  set(${out_ok} TRUE PARENT_SCOPE)
-endfunction()
-
-# An IMPORTED static library that stands for an archive the build writes:
-# install the file, and describe gait::c_static in gaitCStaticTargets.cmake.
-function(_gait_install_imported_static target out_ok)
-  set(${out_ok} FALSE PARENT_SCOPE)
-  get_target_property(location ${target} IMPORTED_LOCATION)
-  if(NOT location)
-    message(WARNING "GaitInstall: not installing '${target}': it is IMPORTED without IMPORTED_LOCATION")
-    return()
-  endif()
-  get_target_property(languages ${target} IMPORTED_LINK_INTERFACE_LANGUAGES)
-  get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)
-  if(NOT languages)
-    set(languages "")
-  endif()
-  if(NOT links)
-    set(links "")
-  endif()
-  # Its dependencies must be found again by gaitConfig.cmake: imported
-  # targets of the find_dependency() packages, or plain library names.
-  foreach(dep IN LISTS links)
-    if(TARGET "${dep}")
-      get_target_property(dep_imported "${dep}" IMPORTED)
-      if(NOT dep_imported)
-        message(WARNING "GaitInstall: not installing '${target}': it links the project target"
-                        " '${dep}', which an installed package cannot provide")
-        return()
-      endif()
-    elseif(dep MATCHES "^\\$<")
-      message(WARNING "GaitInstall: not installing '${target}': its INTERFACE_LINK_LIBRARIES"
-                      " has a generator expression ('${dep}') this file does not translate")
-      return()
-    endif()
-  endforeach()
-  get_filename_component(file_name "${location}" NAME)
-  install(FILES "${location}" DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT gait_development)
-  set(GAIT_C_STATIC_FILE "${CMAKE_INSTALL_LIBDIR}/${file_name}")
-  set(GAIT_C_STATIC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
-  set(GAIT_C_STATIC_LANGUAGES "${languages}")
-  set(GAIT_C_STATIC_LINKS "${links}")
-  configure_file("${PROJECT_SOURCE_DIR}/cmake/gaitCStaticTargets.cmake.in"
-                 "${PROJECT_BINARY_DIR}/gaitCStaticTargets.cmake" @ONLY)
-  install(FILES "${PROJECT_BINARY_DIR}/gaitCStaticTargets.cmake"
-          DESTINATION "${GAIT_INSTALL_CMAKEDIR}" COMPONENT gait_development)
   set(${out_ok} TRUE PARENT_SCOPE)
 endfunction()
 

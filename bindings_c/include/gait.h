@@ -29,8 +29,10 @@
  * gait_result_string()). The last parameter `err` of most calls is an
  * optional gait_error: a caller-owned buffer that receives the detailed
  * message (file, field, value). There is no global "last error". A failing
- * call changes nothing: outputs are written only on GAIT_RESULT_OK, except
- * that GAIT_RESULT_BUFFER_TOO_SMALL writes the needed count.
+ * call changes nothing: outputs are written only on GAIT_RESULT_OK, with
+ * three documented exceptions: GAIT_RESULT_BUFFER_TOO_SMALL writes the
+ * needed count, an envelope query's GAIT_RESULT_NOT_FOUND writes an empty
+ * range, and gait_controller_tick_batch() still ticks the valid entries.
  *
  * Ownership. The caller owns every buffer it passes in; Gait never keeps a
  * pointer to one after a call returns. Pointers Gait returns (joint names,
@@ -132,8 +134,9 @@ typedef struct gait_error {
  * What goes through them: the handle and everything the C layer keeps for
  * the object. What does not: the C++ core's own containers (the asset's
  * cycle, samples and search tree, a controller's pose arrays), which use C++
- * operator new because the C++ SDK takes no allocator yet, and the
- * short-lived strings of error messages. Ticks and queries allocate nothing
+ * operator new because the C++ SDK takes no allocator yet, and short-lived
+ * buffers within one call (error messages, the waypoint copy of
+ * gait_path_follower_set_path). Ticks and queries allocate nothing
  * through the hooks. `user_data` must stay valid until the object (and, for
  * an asset, every controller made from it) is destroyed. */
 typedef struct gait_allocator {
@@ -306,8 +309,9 @@ GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asse
  * takes well under a second on two cores. Errors: as gait_asset_load(), plus
  * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR (a
  * malformed glTF/BVH file or legs spec), UNSUPPORTED (file type),
- * INVALID_ARGUMENT (a box axis, threads < 0, bvh_scale < 0, an unknown
- * bvh_up), OUT_OF_RANGE (refine_levels > 8, an index option). */
+ * INVALID_ARGUMENT (a box axis, cadence.min <= 0, threads < 0,
+ * bvh_scale < 0, an unknown bvh_up), OUT_OF_RANGE (refine_levels > 8, an
+ * index option). */
 GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asset** out,
                                      gait_error* err);
 
@@ -520,8 +524,9 @@ typedef struct gait_tick_input {
 } gait_tick_input;
 
 /* Advances the character by input->dt toward the desired velocity and
- * heading. Does not allocate through the hooks (the C++ index search makes
- * one 16-byte heap allocation per query, a FLANN detail).
+ * heading. Does not allocate through the hooks. (The index search it makes
+ * when the command changed, or every requery_interval, allocates 16 bytes
+ * once or twice inside FLANN: see gait/runtime/param_index.h.)
  * Errors: INVALID_ARGUMENT (NULL, or a non-finite or negative value: the
  * controller is left exactly as it was, so the next valid tick works).
  * A dt longer than max_tick is clamped (OK, logged as a warning, and
@@ -665,10 +670,12 @@ typedef struct gait_follow_command {
 
 /* The command for `controller` where it is now, without ticking it: feed
  * it to gait_controller_tick_batch() to tick many characters at once.
- * Progress along the path advances. With no path: arrived, velocity 0.
- * Errors: INVALID_ARGUMENT (NULL). */
+ * Progress along the path advances, and on arrival the controller is told
+ * where the path ends so that its last step lands there (hence the
+ * non-const controller; nothing else of it changes). With no path: arrived,
+ * velocity 0. Errors: INVALID_ARGUMENT (NULL). */
 GAIT_API gait_result gait_path_follower_update(gait_path_follower* follower,
-                                               const gait_controller* controller,
+                                               gait_controller* controller,
                                                gait_follow_command* out, gait_error* err);
 
 /* update(), then ticks the controller by dt with the command.

@@ -423,11 +423,21 @@ gait_result fit(const Call& call, int32_t capacity, int32_t needed, int32_t* out
   return GAIT_RESULT_OK;
 }
 
-gait_result tick_one(const Call& call, gait_controller* c, const gait_tick_input& in) {
+// `entry` >= 0 names the batch entry in the message. Allocation-free on
+// success.
+gait_result tick_one(const Call& call, gait_controller* c, const gait_tick_input& in,
+                     int64_t entry = -1) {
   gait::TickReport report;
   const Status s =
       c->controller->tick(in.dt, Vec2(in.velocity.x, in.velocity.z), in.heading, &report);
-  if (!s.ok()) return call.fail(to_result(s.code()), s.message());
+  if (!s.ok()) {
+    if (entry < 0) return call.fail(to_result(s.code()), s.message());
+    std::string detail = "[";
+    detail += std::to_string(entry);
+    detail += "]: ";
+    detail += s.message();
+    return call.fail(to_result(s.code()), detail);
+  }
   c->last_tick = report;
   if (report.clamped)
     call.log(GAIT_LOG_LEVEL_WARNING, "dt %g s was clamped to max_tick", static_cast<double>(in.dt));
@@ -474,16 +484,12 @@ GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asse
                                  "gait_asset_load_desc"));
     GAIT_C_TRY(check_allocator(call, desc->allocator, "gait_asset_load_desc.allocator"));
     call.logger = &desc->logger;
-    Result<std::shared_ptr<const gait::MotionAsset>> asset = Status{};
-    if (desc->data) {
-      asset = gait::read_motion_asset(
-          std::span(static_cast<const uint8_t*>(desc->data), desc->size), "<memory>");
-    } else {
-      if (!desc->path || !desc->path[0])
-        return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                         "gait_asset_load_desc needs a path or data");
-      asset = gait::load_motion_asset(desc->path);
-    }
+    if (!desc->data && (!desc->path || !desc->path[0]))
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT, "gait_asset_load_desc needs a path or data");
+    Result<std::shared_ptr<const gait::MotionAsset>> asset =
+        desc->data ? gait::read_motion_asset(
+                         std::span(static_cast<const uint8_t*>(desc->data), desc->size), "<memory>")
+                   : gait::load_motion_asset(desc->path);
     if (!asset.ok()) return call.fail(asset.status());
     gait_asset* a = nullptr;
     GAIT_C_TRY(build_index(call, *asset, desc->index, "gait_asset_load_desc.index", desc->allocator,
@@ -949,27 +955,27 @@ GAIT_API gait_result gait_controller_tick_batch(gait_controller* const* controll
     if (count == 0) return call.ok();
     GAIT_C_TRY(require(call, controllers, "controllers"));
     GAIT_C_TRY(require(call, inputs, "inputs"));
+    // Each entry reports through its own controller's logger; only the
+    // first failure goes to err.
     gait_result first = GAIT_RESULT_OK;
     for (size_t i = 0; i < count; ++i) {
       gait_controller* c = controllers[i];
-      // Each entry reports through its own controller's logger; only the
-      // first failure goes to err.
-      const std::string name = "gait_controller_tick_batch[" + std::to_string(i) + "]";
       gait_result r;
       if (!c) {
-        Call entry(name.c_str(), first == GAIT_RESULT_OK ? err : nullptr);
-        r = entry.fail(GAIT_RESULT_INVALID_ARGUMENT, "controller is NULL");
-      } else if (first == GAIT_RESULT_OK) {
-        Call entry(name.c_str(), err);
-        entry.logger = &c->logger;
-        r = tick_one(entry, c, inputs[i]);
+        call.logger = nullptr;
+        std::string detail = "[";
+        detail += std::to_string(i);
+        detail += "]: controller is NULL";
+        r = call.fail(GAIT_RESULT_INVALID_ARGUMENT, detail);
       } else {
-        Call entry(name.c_str(), nullptr);
-        entry.logger = &c->logger;
-        r = tick_one(entry, c, inputs[i]);
+        call.logger = &c->logger;
+        r = tick_one(call, c, inputs[i], static_cast<int64_t>(i));
       }
       if (results) results[i] = r;
-      if (r != GAIT_RESULT_OK && first == GAIT_RESULT_OK) first = r;
+      if (r != GAIT_RESULT_OK && first == GAIT_RESULT_OK) {
+        first = r;
+        call.err = nullptr;  // keep the first failure's message
+      }
     }
     return first;
   });
@@ -1189,8 +1195,30 @@ GAIT_API gait_result gait_path_follower_set_target(gait_path_follower* follower,
   });
 }
 
+}  // extern "C"
+
+namespace {
+
+// The command for the controller where it is now. On arrival the controller
+// is told where the path ends, so that its last step lands there; this is
+// what PathFollower::step() does before it ticks.
+gait::FollowCommand follow_command(gait_path_follower* f, gait_controller* c) {
+  gait::Controller& ctl = *c->controller;
+  const gait::FollowCommand cmd = f->follower.update(ctl.position(), ctl.stopping_distance());
+  if (cmd.arrived && f->follower.has_path()) ctl.set_stop_target(f->follower.points().back());
+  return cmd;
+}
+
+gait_follow_command to_c(const gait::FollowCommand& cmd) {
+  return {{cmd.velocity.x, cmd.velocity.y}, cmd.heading, cmd.arrived ? 1 : 0, cmd.remaining};
+}
+
+}  // namespace
+
+extern "C" {
+
 GAIT_API gait_result gait_path_follower_update(gait_path_follower* follower,
-                                               const gait_controller* controller,
+                                               gait_controller* controller,
                                                gait_follow_command* out, gait_error* err) {
   Call call("gait_path_follower_update", err);
   return guarded(call, [&]() -> gait_result {
@@ -1198,9 +1226,7 @@ GAIT_API gait_result gait_path_follower_update(gait_path_follower* follower,
     call.logger = &follower->logger;
     GAIT_C_TRY(require(call, controller, "controller"));
     GAIT_C_TRY(require(call, out, "out"));
-    const gait::Controller& c = *controller->controller;
-    const gait::FollowCommand cmd = follower->follower.update(c.position(), c.stopping_distance());
-    *out = {{cmd.velocity.x, cmd.velocity.y}, cmd.heading, cmd.arrived ? 1 : 0, cmd.remaining};
+    *out = to_c(follow_command(follower, controller));
     return call.ok();
   });
 }
@@ -1215,11 +1241,10 @@ GAIT_API gait_result gait_path_follower_step(gait_path_follower* follower,
     GAIT_C_TRY(require(call, controller, "controller"));
     if (!finite(dt) || dt < 0.0f)
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT, "dt must be finite and >= 0, got " + num(dt));
-    const gait::Controller& c = *controller->controller;
-    const gait::FollowCommand cmd = follower->follower.update(c.position(), c.stopping_distance());
     call.logger = &controller->logger;
+    const gait::FollowCommand cmd = follow_command(follower, controller);
     GAIT_C_TRY(tick_one(call, controller, {dt, {cmd.velocity.x, cmd.velocity.y}, cmd.heading}));
-    if (out) *out = {{cmd.velocity.x, cmd.velocity.y}, cmd.heading, cmd.arrived ? 1 : 0, cmd.remaining};
+    if (out) *out = to_c(cmd);
     return call.ok();
   });
 }

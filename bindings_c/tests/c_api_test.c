@@ -617,6 +617,77 @@ static void test_save_and_load(void) {
   }
 }
 
+/* FNV-1a 64 of the payload, stored at byte 20 (gait/runtime/asset_file.h), so
+ * that a mutated payload gets past the hash and reaches the parser. */
+static void rehash(unsigned char* bytes, size_t size) {
+  uint64_t h = 14695981039346656037ULL;
+  size_t i;
+  for (i = 28; i < size; ++i) {
+    h ^= bytes[i];
+    h *= 1099511628211ULL;
+  }
+  for (i = 0; i < 8; ++i) bytes[20 + i] = (unsigned char)(h >> (8 * i));
+}
+
+/* Any bytes: a documented code, never a crash; a loaded asset is usable. */
+static void test_mutated_assets(void) {
+  char path[512];
+  long size = 0;
+  unsigned char* original;
+  unsigned char* bytes;
+  uint32_t rng = 12345u;
+  int i, k, loaded = 0, refused = 0;
+  tmp_path(path, sizeof path, "walker.gait");
+  original = read_file(path, &size);
+  CHECK(original != NULL && size > 28);
+  if (!original || size <= 28) return;
+  bytes = (unsigned char*)malloc((size_t)size);
+  for (i = 0; i < 300; ++i) {
+    gait_asset_load_desc d;
+    gait_asset* a = NULL;
+    gait_result r;
+    size_t n = (size_t)size;
+    const int edits = 1 + i % 4;
+    memcpy(bytes, original, (size_t)size);
+    for (k = 0; k < edits; ++k) {
+      rng = rng * 1664525u + 1013904223u;
+      bytes[28 + (rng >> 8) % (uint32_t)(size - 28)] ^= (unsigned char)(1u + (rng & 0x7Fu));
+    }
+    if (i % 5 == 4) {
+      rng = rng * 1664525u + 1013904223u;
+      n = 28 + (rng >> 8) % (uint32_t)(size - 28); /* truncated */
+      bytes[12] = (unsigned char)((n - 28) & 0xFF); /* and the size field agrees */
+      bytes[13] = (unsigned char)(((n - 28) >> 8) & 0xFF);
+      bytes[14] = (unsigned char)(((n - 28) >> 16) & 0xFF);
+      bytes[15] = (unsigned char)(((n - 28) >> 24) & 0xFF);
+    }
+    rehash(bytes, n);
+    memset(&d, 0, sizeof d);
+    d.data = bytes;
+    d.size = n;
+    r = gait_asset_load(&d, &a, NULL);
+    CHECK(r == GAIT_RESULT_OK || r == GAIT_RESULT_CORRUPT || r == GAIT_RESULT_UNSUPPORTED ||
+          r == GAIT_RESULT_NOT_FOUND);
+    if (r == GAIT_RESULT_OK) {
+      gait_controller* c = make_controller(a);
+      int t;
+      ++loaded;
+      CHECK(c != NULL);
+      for (t = 0; c && t < 10; ++t) CHECK(tick(c, DT, 0.0f, 1.0f, 0.0f));
+      if (c) CHECK(controller_outputs_finite(c));
+      gait_controller_destroy(c);
+      gait_asset_destroy(a);
+    } else {
+      CHECK(a == NULL);
+      ++refused;
+    }
+  }
+  printf("  300 mutated files: %d loaded, %d refused\n", loaded, refused);
+  CHECK(refused > 0);
+  free(bytes);
+  free(original);
+}
+
 /* ---- joints ------------------------------------------------------------------- */
 
 static void test_joints(void) {
@@ -663,6 +734,7 @@ static void test_joints(void) {
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_find_joint(g_walker, NULL, &k, NULL));
 
   /* The leg map points at real joints below the hips. */
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_get_joint_parents(g_walker, parents, MAX_JOINTS, &n, NULL));
   {
     const gait_leg_map* legs = &g_info.legs;
     int s;
@@ -672,7 +744,8 @@ static void test_joints(void) {
       CHECK(up >= 0 && up < joints && legs->lower[s] >= 0 && walk >= 0 && walk < joints);
       CHECK(parents[legs->lower[s]] == up || legs->lower[s] > up);
       /* foot -> ... -> upper -> ... -> hips */
-      while (walk != -1 && walk != legs->hips && steps++ < joints) walk = parents[walk];
+      while (walk >= 0 && walk < joints && walk != legs->hips && steps++ < joints)
+        walk = parents[walk];
       CHECK(walk == legs->hips);
     }
   }
@@ -1356,6 +1429,44 @@ static void test_path_follower_errors(void) {
   gait_controller_destroy(c);
 }
 
+/* gait_path_follower_update() + gait_controller_tick_batch() is
+ * gait_path_follower_step(), bit for bit, all the way to the stop. */
+static void test_update_then_batch_is_step(void) {
+  gait_controller* a = make_controller(g_walker);
+  gait_controller* b = make_controller(g_walker);
+  gait_path_follower* fa = make_follower();
+  gait_path_follower* fb = make_follower();
+  gait_vec2 from = {0.0f, 0.0f}, to = {0.0f, 1.5f};
+  snapshot sa, sb;
+  int i, same = 1, stopped = 0;
+  CHECK(a && b && fa && fb);
+  if (!a || !b || !fa || !fb) return;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_set_target(fa, from, to, NULL));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_set_target(fb, from, to, NULL));
+  for (i = 0; i < (int)(20.0f / DT) && !stopped; ++i) {
+    gait_follow_command ca, cb;
+    gait_tick_input in;
+    gait_result r;
+    CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_step(fa, a, DT, &ca, NULL));
+    CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_update(fb, b, &cb, NULL));
+    in.dt = DT;
+    in.velocity = cb.velocity;
+    in.heading = cb.heading;
+    CHECK_RESULT(GAIT_RESULT_OK, gait_controller_tick_batch(&b, &in, 1, &r, NULL));
+    if (memcmp(&ca, &cb, sizeof ca) != 0) same = 0;
+    take_snapshot(a, &sa);
+    take_snapshot(b, &sb);
+    if (!same_snapshot(&sa, &sb)) same = 0;
+    stopped = ca.arrived && sa.state.locomotion == GAIT_LOCOMOTION_STANDING;
+  }
+  CHECK(same);
+  CHECK(stopped);
+  gait_controller_destroy(a);
+  gait_controller_destroy(b);
+  gait_path_follower_destroy(fa);
+  gait_path_follower_destroy(fb);
+}
+
 /* Walk to a target and check every tick: finite, on the ground, planted
  * feet stay where they were planted. Returns the final distance (m). */
 static float walk_to(const gait_asset* asset, gait_vec2 target, float max_seconds, int* arrived,
@@ -1666,6 +1777,7 @@ int main(void) {
       {"bake_walker", test_bake_walker},
       {"bake_errors", test_bake_errors},
       {"save_and_load", test_save_and_load},
+      {"mutated_assets", test_mutated_assets},
       {"joints", test_joints},
       {"samples", test_samples},
       {"envelope", test_envelope},
@@ -1678,6 +1790,7 @@ int main(void) {
       {"tick_batch", test_tick_batch},
       {"reset_and_teleport", test_reset_and_teleport},
       {"path_follower_errors", test_path_follower_errors},
+      {"update_then_batch_is_step", test_update_then_batch_is_step},
       {"walk_walker", test_walk_walker},
       {"allocator_and_lifetime", test_allocator_and_lifetime},
       {"real_clips", test_real_clips},

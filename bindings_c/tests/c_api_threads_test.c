@@ -1,7 +1,7 @@
 /* Thread safety of the C API (gait.h, "Threads"): one asset shared by
  * controllers ticked on several threads at once.
  *
- * Eight controllers walk eight different commands for four seconds, first
+ * Eight controllers walk eight different commands for 600 ticks, first
  * one after another on this thread (the reference), then on four pthreads
  * at once (two controllers each, ticked with gait_controller_tick_batch),
  * while those threads also query the shared asset's envelope and create,
@@ -23,7 +23,7 @@
 #define CONTROLLERS 8
 #define THREADS 4
 #define PER_THREAD (CONTROLLERS / THREADS)
-#define TICKS 240
+#define TICKS 600
 #define MAX_JOINTS 128
 #define DT (1.0f / 60.0f)
 
@@ -39,13 +39,14 @@ static outputs g_reference[CONTROLLERS];
 static outputs g_concurrent[CONTROLLERS];
 static pthread_barrier_t g_start;
 
-/* Controller i's command at tick k: a slowly turning velocity, a facing that
- * differs per controller. */
+/* Controller i's command at tick k: a slowly turning velocity, a facing and
+ * a tick length that differ per controller (so that, whatever the asset can
+ * do, their poses differ). */
 static gait_tick_input command(int i, int k) {
   gait_tick_input in;
   const float dir = 0.4f * (float)i + 0.004f * (float)(k * (i % 3 + 1));
   const float speed = 0.4f + 0.15f * (float)i;
-  in.dt = DT;
+  in.dt = DT * (float)(1 + i % 3) * 0.5f;
   in.velocity.x = speed * sinf(dir);
   in.velocity.z = speed * cosf(dir);
   in.heading = dir + 0.1f * (float)(i % 2);
@@ -63,11 +64,15 @@ static int record(const gait_controller* c, outputs* out) {
   return n == m;
 }
 
-static gait_controller* make_controller(void) {
+/* Controller i starts at its own place and heading. */
+static gait_controller* make_controller(int i) {
   gait_controller_desc d;
   gait_controller* c = NULL;
   memset(&d, 0, sizeof d);
   d.asset = g_asset;
+  d.start_position.x = 2.0f * (float)i;
+  d.start_position.z = -1.0f * (float)i;
+  d.start_heading = 0.3f * (float)i;
   if (gait_controller_create(&d, &c, NULL) != GAIT_RESULT_OK) return NULL;
   return c;
 }
@@ -113,7 +118,7 @@ static void* run_worker(void* arg) {
     }
     /* Controllers of the shared asset come and go on every thread. */
     if (k % 20 == w->index) {
-      gait_controller* extra = make_controller();
+      gait_controller* extra = make_controller(k);
       gait_tick_input in = command(w->index, k);
       if (!extra || gait_controller_tick(extra, &in, NULL) != GAIT_RESULT_OK) ++w->errors;
       gait_controller_destroy(extra);
@@ -146,7 +151,7 @@ int main(void) {
 
   /* Reference: one thread, one controller after another. */
   for (i = 0; i < CONTROLLERS; ++i) {
-    sequential[i] = make_controller();
+    sequential[i] = make_controller(i);
     CHECK(sequential[i] != NULL);
     if (!sequential[i]) return test_summary("gait_c_api_threads_test");
     for (k = 0; k < TICKS; ++k) {
@@ -160,7 +165,7 @@ int main(void) {
   /* Concurrent: THREADS threads released together. */
   CHECK(pthread_barrier_init(&g_start, NULL, THREADS) == 0);
   for (i = 0; i < CONTROLLERS; ++i) {
-    parallel[i] = make_controller();
+    parallel[i] = make_controller(i);
     CHECK(parallel[i] != NULL);
     if (!parallel[i]) return test_summary("gait_c_api_threads_test");
   }
@@ -184,13 +189,10 @@ int main(void) {
     gait_controller_destroy(parallel[i]);
   }
   CHECK(mismatched == 0);
-  for (i = 0; i < CONTROLLERS; ++i)
-    printf("  controller %d ends at (%.3f, %.3f) facing %.3f\n", i,
-           (double)g_reference[i].state.position.x, (double)g_reference[i].state.position.z,
-           (double)g_reference[i].state.facing);
   /* The controllers really went different ways (the comparison is not of
    * identical copies). */
   CHECK(memcmp(&g_reference[1].root, &g_reference[2].root, sizeof(gait_transform)) != 0);
+  CHECK(memcmp(g_reference[1].local, g_reference[2].local, sizeof g_reference[1].local) != 0);
   printf("%d controllers on %d threads, %d ticks each, %ld asset queries alongside: %d mismatches\n",
          CONTROLLERS, THREADS, TICKS, queries, mismatched);
   gait_asset_destroy(g_asset);

@@ -2,6 +2,7 @@
 # The shared library's dynamic symbol table defines exactly the gait_*
 # functions that gait.h declares with GAIT_API: nothing of the C++ SDK, the
 # C++ runtime or the libraries linked into it, and nothing missing.
+cmake_minimum_required(VERSION 3.25)
 foreach(var NM LIB HEADER)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "check_exports.cmake: -D${var}=... is required")

@@ -51,7 +51,7 @@ Status App::open_window() {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, 4);
+  glfwWindowHint(GLFW_SAMPLES, options_.msaa);
   glfwWindowHint(GLFW_STENCIL_BITS, 8);
   window_ = glfwCreateWindow(options_.width, options_.height, "Gait walk_to_click", nullptr, nullptr);
   if (!window_) {
@@ -400,6 +400,11 @@ int App::run() {
       was_arrived_ = arrived;
     }
     update_camera_follow(dt);
+    {
+      int ww = 0, wh = 0;
+      glfwGetWindowSize(window_, &ww, &wh);
+      camera_.shift_x = options_.hide_panel ? 0.0f : kPanelRight / std::max(ww, 1);
+    }
     draw_scene();
     ui_rects_.clear();
     if (!options_.hide_panel) draw_panel();

@@ -48,7 +48,11 @@ struct AppOptions {
   std::optional<Vec3> camera;   // yaw, pitch (rad), distance (m)
   bool follow_camera = false;
   bool hide_panel = false;
+  int msaa = 4;                 // multisample count of the window (0 = off)
 };
+
+// Right edge of the control panel (window pixels).
+inline constexpr float kPanelRight = 338.0f;
 
 class App {
  public:

@@ -218,7 +218,7 @@ void App::draw_panel() {
   int ww = 0, wh = 0;
   glfwGetWindowSize(window_, &ww, &wh);
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(330, static_cast<float>(wh) - 16), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kPanelRight - 8, static_cast<float>(wh) - 16), ImGuiCond_Always);
   ImGui::Begin("Gait: walk to click", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
@@ -392,7 +392,7 @@ void App::draw_hud() {
     for (int side = 0; side < kSideCount; ++side) {
       const FootState& f = c.foot(static_cast<Side>(side));
       ImGui::TextDisabled("%s foot", side_name(static_cast<Side>(side)));
-      ImGui::SameLine(80);
+      ImGui::SameLine(90);
       ImGui::TextColored(to_imvec(phase_color(f.phase)), "%s%s", foot_phase_name(f.phase),
                          f.locked ? " (locked)" : "");
     }

@@ -15,11 +15,15 @@ namespace gait::sample {
 struct OrbitCamera {
   Vec3 target{0.0f, 0.6f, 0.0f};  // point looked at (m)
   float yaw = 0.55f;              // rad about +Y; 0 looks from +Z toward -Z
-  float pitch = 0.62f;            // rad above the ground plane
+  float pitch = 0.72f;            // rad above the ground plane
   float distance = 9.0f;          // m from the target
   float fov_y = 0.7854f;          // rad (45 degrees)
   float near_plane = 0.05f;       // m
   float far_plane = 200.0f;       // m
+  // Horizontal lens shift in normalized device units: the target is drawn
+  // this far right of the window's centre (the middle of the part the
+  // panel leaves free).
+  float shift_x = 0.0f;
 
   Vec3 eye() const {
     const float c = std::cos(pitch);
@@ -27,7 +31,8 @@ struct OrbitCamera {
   }
   Mat4 view() const { return glm::lookAt(eye(), target, Vec3(0.0f, 1.0f, 0.0f)); }
   Mat4 projection(float aspect) const {
-    return glm::perspective(fov_y, aspect, near_plane, far_plane);
+    return glm::translate(Mat4(1.0f), Vec3(shift_x, 0.0f, 0.0f)) *
+           glm::perspective(fov_y, aspect, near_plane, far_plane);
   }
   Mat4 view_projection(float aspect) const { return projection(aspect) * view(); }
 

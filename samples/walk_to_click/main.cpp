@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   cli.add_option("--camera", camera, "camera yaw and pitch (degrees) and distance (m)")->expected(3);
   cli.add_flag("--follow", o.follow_camera, "the camera follows the character");
   cli.add_flag("--hide-panel", o.hide_panel, "hide the control panel");
+  cli.add_option("--msaa", o.msaa, "multisample anti-aliasing samples (0 = off)")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
 
   if (builtin && !file.empty()) {

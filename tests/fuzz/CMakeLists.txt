@@ -8,7 +8,8 @@
 # built with a replay main (replay_main.cpp) that runs the seed corpus once.
 #
 # Targets:
-#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_asset, gait_fuzz_controller
+#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_asset, gait_fuzz_controller (C API),
+#   gait_fuzz_controller_cpp (the same inputs through the C++ Controller)
 #   gait_make_fuzz_seeds / gait_fuzz_seeds  writes seeds/ in this build dir
 #   gait_error_catalogue                    prints docs/errors.md
 # Tests (label "fuzz"): each harness replays its seeds; docs/errors.md is
@@ -42,9 +43,11 @@ add_custom_command(
 add_custom_target(gait_fuzz_seeds ALL DEPENDS ${GAIT_FUZZ_SEED_DIR}/controller.gait)
 
 # ---- harnesses --------------------------------------------------------------
-function(gait_add_fuzzer name seeds)
+# gait_add_fuzzer(<target> <seed kind> <library> <sources>...)
+function(gait_add_fuzzer name seeds lib)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE gait_offline)
+  target_link_libraries(${name} PRIVATE ${lib})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/sdk/include)
   target_compile_definitions(${name} PRIVATE
     GAIT_FUZZ_DEFAULT_ASSET="${GAIT_FUZZ_SEED_DIR}/controller.gait")
   if(GAIT_FUZZ_ENGINE STREQUAL "libfuzzer")
@@ -64,15 +67,13 @@ function(gait_add_fuzzer name seeds)
   set_tests_properties(${name}_seeds PROPERTIES LABELS fuzz TIMEOUT 600)
 endfunction()
 
-gait_add_fuzzer(gait_fuzz_bvh bvh fuzz_bvh.cpp)
-gait_add_fuzzer(gait_fuzz_gltf gltf fuzz_gltf.cpp)
-gait_add_fuzzer(gait_fuzz_asset asset fuzz_asset.cpp)
-if(EXISTS ${PROJECT_SOURCE_DIR}/bindings_c/include/gait.h AND TARGET gait_c)
-  gait_add_fuzzer(gait_fuzz_controller controller fuzz_controller_c.cpp)
-  target_link_libraries(gait_fuzz_controller PRIVATE gait_c)
-else()
-  gait_add_fuzzer(gait_fuzz_controller controller fuzz_controller_cpp.cpp)
-endif()
+gait_add_fuzzer(gait_fuzz_bvh bvh gait_offline fuzz_bvh.cpp)
+gait_add_fuzzer(gait_fuzz_gltf gltf gait_offline fuzz_gltf.cpp)
+gait_add_fuzzer(gait_fuzz_asset asset gait_offline fuzz_asset.cpp)
+# The controller through the C API (bindings_c, the static library, which
+# holds the SDK objects too); the same inputs through the C++ API.
+gait_add_fuzzer(gait_fuzz_controller controller gait_c_static fuzz_controller_c.cpp)
+gait_add_fuzzer(gait_fuzz_controller_cpp controller gait_offline fuzz_controller_cpp.cpp)
 
 # ---- error catalogue --------------------------------------------------------
 add_executable(gait_error_catalogue error_catalogue.cpp)

@@ -1,7 +1,7 @@
 // libFuzzer harness: the Controller's inputs through the C++ API
 // (gait/runtime/controller.h): tick(dt, velocity, heading), reset() and
 // teleport() in any order, with NaN, infinities, huge, negative and ordinary
-// values (encoding: fuzz_input.h). The C API harness (fuzz_controller_c.c)
+// values (encoding: fuzz_input.h). The C API harness (fuzz_controller_c.cpp)
 // drives the same sequences through bindings_c/include/gait.h.
 //
 // Oracle, after every call:

@@ -43,8 +43,9 @@ endif()
 
 # ---- the validator, installed once per build tree ------------------------------
 # Several cases may start at once (ctest -j): one installs, the others wait.
+# (GUARD PROCESS: GUARD FILE crashes CMake 3.25 in script mode.)
 file(MAKE_DIRECTORY "${NODE_DIR}")
-file(LOCK "${NODE_DIR}/install.lock" GUARD FILE TIMEOUT 600 RESULT_VARIABLE lock_rc)
+file(LOCK "${NODE_DIR}/install.lock" GUARD PROCESS TIMEOUT 600 RESULT_VARIABLE lock_rc)
 if(NOT lock_rc EQUAL 0)
   message(FATAL_ERROR "cannot lock ${NODE_DIR}/install.lock: ${lock_rc}")
 endif()

@@ -425,21 +425,35 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k,
 }
 
 // ---------------------------------------------------------------------------
-// The walk: prescribed angles, contact-consistent push-off, pose
+// The walk: prescribed angles, planted feet, pose
 // ---------------------------------------------------------------------------
+//
+// Phases below are of a leg's own cycle (0 = its heel strike). Over [0, 0.5)
+// the leg is the "anchor": the leading foot of the first double support, then
+// the only foot on the ground. The body's horizontal motion is derived from
+// its sole rolling on the ground without slip: on the heel until the foot is
+// flat, then on the flat foot (the ankle joint stays put), then on the toes
+// as the heel rises (the toe joint stays put). Over [0.5, toe-off) the leg
+// trails in the second double support: its knee and ankle are solved so that
+// its toe joint stays exactly where it was planted, while the other leg
+// anchors the body; after toe-off it is released smoothly to its prescribed
+// angles. This is how real walking plants the foot, and what Gait's foot
+// repair assumes (the ankle locked in mid stance, the foot pivoting about the
+// locked toe joint as the heel rises).
 
-// Phase (of a leg's own cycle) of the opposite heel strike and of toe-off:
-// the leg's pre-swing, the second double support.
+// Opposite heel strike, toe-off and the end of the lift-off blend.
 constexpr double kOppositeStrike = 0.50;
 constexpr double kToeOff = 0.605;
-// Push-off: between these phases the trailing leg's ankle and knee are
-// corrected (smallest change) so its toes stay on the ground with the leading
-// foot; the correction fades in and out at both ends. Prescribed curves alone
-// leave the two feet up to ~2 cm apart in height here.
-constexpr double kPushOffIn0 = 0.44, kPushOffPull0 = 0.46;
-constexpr double kPushOffOut0 = 0.565, kPushOffOut1 = 0.615;
-// Foot flat from loading response to heel rise (phases of the leg's cycle).
-constexpr double kFootFlat0 = 0.06, kFootFlat1 = 0.12;
+constexpr double kRelease = 0.65;
+// From here to the opposite heel strike the anchor leg's knee and ankle are
+// corrected so that the leading heel touches the ground at exactly
+// kOppositeStrike and at rest: the body's height and velocity then carry on
+// smoothly when the leading foot takes over. Prescribed curves alone leave the
+// feet a few mm apart in height and in speed there.
+constexpr double kPullStart = 0.44;
+// The foot is flat (sole level) from kFootFlat to kHeelRise0; the heel rises
+// over [kHeelRise0, kHeelRise1] into the clinical ankle curve.
+constexpr double kFootFlat = 0.08;
 constexpr double kHeelRise0 = 0.28, kHeelRise1 = 0.38;
 // Toes: flat on the ground in push-off, relaxing after toe-off, and raised a
 // little in swing (extensor tone), which helps the toe clearance.
@@ -450,6 +464,15 @@ constexpr double kToeSoftness = 1.5;    // deg
 double smooth01(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3.0 - 2.0 * x);
+}
+
+// Phase of a leg's own cycle at the walk's phase tau (the left heel strikes
+// at tau = 0, the right one at 0.5).
+double leg_phase(Side side, double tau) {
+  return wrap01(tau + (side == Side::kRight ? 0.5 : 0.0));
+}
+Side other_side(Side side) {
+  return side == Side::kLeft ? Side::kRight : Side::kLeft;
 }
 
 // Prescribed sagittal angles of one leg (deg) at its own phase t.
@@ -475,19 +498,32 @@ class WalkModel {
     for (int s = 0; s < kSideCount; ++s) {
       sole_[s] = sole_points(skeleton_, k, static_cast<Side>(s));
     }
+    // The foot's pitch and its rate (deg per unit phase) at heel strike;
+    // the rate is limited so the loading response stays monotone.
+    strike_pitch_ = free_pitch(0.0);
+    const double e = 1e-5;
+    strike_rate_ = std::clamp((free_pitch(e) - free_pitch(-e)) / (2.0 * e),
+                              -3.0 * strike_pitch_ / kFootFlat, 0.0);
+    for (int s = 0; s < kSideCount; ++s) plan_landing(static_cast<Side>(s));
   }
 
   const Skeleton& skeleton() const { return skeleton_; }
 
-  static double pelvis_yaw(double t) {
-    return -kPelvisYaw * std::cos(kTwoPi * t);
+  static double pelvis_yaw(double tau) {
+    return -kPelvisYaw * std::cos(kTwoPi * tau);
   }
 
-  // Pelvis world orientation at phase t (left heel strike at 0).
-  static Quat pelvis(double t) {
-    return yaw_deg(pelvis_yaw(t)) * roll_deg(obliquity_curve()(t)) *
+  // Pelvis world orientation at phase tau (left heel strike at 0).
+  static Quat pelvis(double tau) {
+    return yaw_deg(pelvis_yaw(tau)) * roll_deg(obliquity_curve()(tau)) *
            axis_angle(kPelvisTilt,
                       Vec3(1, 0, 0));  // anterior tilt: top forward
+  }
+
+  // Foot pitch (deg, toes up +) that the prescribed curves give.
+  double free_pitch(double t) const {
+    const double hip = kHipMid + stride_scale_ * (hip_curve()(t) - kHipMid);
+    return hip - kPelvisTilt - knee_curve()(t) + ankle_curve()(t);
   }
 
   LegAngles angles(double t) const {
@@ -495,17 +531,28 @@ class WalkModel {
     a.hip = kHipMid + stride_scale_ * (hip_curve()(t) - kHipMid);
     a.knee = knee_curve()(t);
     a.ankle = ankle_curve()(t);
-    // Mid stance: the ankle takes whatever keeps the sole flat on the ground
-    // (foot pitch 0), so the planted foot neither rocks nor slides; this stays
-    // within a few degrees of the clinical curve.
-    const double flat =
-        smooth01((t - kFootFlat0) / (kFootFlat1 - kFootFlat0)) *
-        (1.0 - smooth01((t - kHeelRise0) / (kHeelRise1 - kHeelRise0)));
-    a.ankle += flat * (a.knee - a.hip + kPelvisTilt - a.ankle);
+    // In stance the foot's pitch is prescribed and the ankle takes whatever
+    // gives it. Loading response: the foot rolls on its heel from the strike
+    // down to level by kFootFlat (a cubic that starts with the swing's pitch
+    // and rate and never dips below level). Mid stance: level, so the flat
+    // foot neither rocks nor slides. Then the heel rises into the clinical
+    // curve (pivoting on the toes). This stays within a few degrees of the
+    // clinical ankle curve.
+    const double shank = a.hip - kPelvisTilt - a.knee;  // shank pitch
+    double pitch = shank + a.ankle;
+    if (t < kFootFlat) {
+      const double u = t / kFootFlat;
+      pitch = strike_pitch_ * (1.0 + u * u * (2.0 * u - 3.0)) +
+              strike_rate_ * kFootFlat * u * (1.0 - u) * (1.0 - u);
+    } else {
+      pitch *= smooth01((t - kHeelRise0) / (kHeelRise1 - kHeelRise0));
+    }
+    a.ankle = pitch - shank;
     a.adduction =
         kAdductionMean + kAdductionSwing * std::cos(kTwoPi * (t - 0.25));
     return a;
   }
+
 
   // Left-leg segment orientations for angles at the leg's phase t. The leg
   // does not follow the pelvis' yaw and roll (the hip joint absorbs them),
@@ -521,10 +568,15 @@ class WalkModel {
     // The sole stays level across (no roll): the subtalar joint takes the
     // adduction.
     l.foot = swing_forward(foot_pitch);
-    // Toes flat while the heel is up: about max(0, -foot_pitch), rounded
-    // (softplus, ~1 deg at a level sole) so the toe angle has no kink.
-    const double x = -foot_pitch / kToeSoftness;
-    double toe = kToeSoftness * (x > 20.0 ? x : std::log1p(std::exp(x)));
+    // On the ground the toes stay level: exactly max(0, -foot_pitch), so a
+    // foot pivoting on its toes keeps its toe joint in place. In the air the
+    // same, rounded (softplus, ~1 deg at a level sole) so the toe angle has
+    // no kink; the two agree to 1e-8 deg at toe-off (foot pitch ~-30 deg).
+    double toe = std::max(0.0, -foot_pitch);
+    if (t > kToeOff) {
+      const double x = -foot_pitch / kToeSoftness;
+      toe = kToeSoftness * (x > 20.0 ? x : std::log1p(std::exp(x)));
+    }
     if (t > kToeRelaxStart)
       toe *=
           0.5 +
@@ -539,19 +591,24 @@ class WalkModel {
     return l;
   }
 
-  LegChain chain(Side side, const Quat& pelvis_w, const LegAngles& a,
-                 double t) const {
+  // One leg with angles `a`, the pelvis at the walk's phase tau.
+  LegChain chain(Side side, double tau, const LegAngles& a) const {
     LegChain c;
-    c.r = left_targets(a, t);
+    c.r = left_targets(a, leg_phase(side, tau));
     const int up = side == Side::kLeft ? kLeftUpLeg : kRightUpLeg;
     if (side == Side::kRight)
       c.r = {mirror(c.r.thigh), mirror(c.r.shank), mirror(c.r.foot),
              mirror(c.r.toe)};
-    c.hip = pelvis_w * skeleton_.rest[up].translation;
+    c.hip = pelvis(tau) * skeleton_.rest[up].translation;
     c.knee = c.hip + c.r.thigh * skeleton_.rest[up + 1].translation;
     c.ankle = c.knee + c.r.shank * skeleton_.rest[up + 2].translation;
     c.toe = c.ankle + c.r.foot * skeleton_.rest[up + 3].translation;
     return c;
+  }
+
+  // The leg with its prescribed angles.
+  LegChain prescribed(Side side, double tau) const {
+    return chain(side, tau, angles(leg_phase(side, tau)));
   }
 
   // Lowest sole point of a leg relative to the hips: its index and height.
@@ -570,71 +627,56 @@ class WalkModel {
     return sole_point(c, sole_[static_cast<int>(side)][i]);
   }
 
-  // Both legs at phase t; in push-off the trailing leg's ankle and knee are
-  // corrected so its toes stay on the ground while the leading foot is down.
-  void legs(double t, LegChain out[kSideCount]) const {
-    const Quat pelvis_w = pelvis(t);
-    double phase[kSideCount] = {wrap01(t), wrap01(t + 0.5)};
-    LegAngles a[kSideCount] = {angles(phase[0]), angles(phase[1])};
-    for (int s = 0; s < kSideCount; ++s)
-      out[s] = chain(static_cast<Side>(s), pelvis_w, a[s], phase[s]);
-    for (int s = 0; s < kSideCount; ++s) {
-      const double p = phase[s];
-      const double fade_out =
-          1.0 - smooth01((p - kPushOffOut0) / (kPushOffOut1 - kPushOffOut0));
-      // Keeping the toes down (when the leading foot is lower) fades in from
-      // kPushOffIn0, pulling the body down onto a leading foot still in the
-      // air from kPushOffPull0; both are full by the opposite heel strike, so
-      // the switch between them (where the feet are level and the correction
-      // is 0) is smooth in value and rate.
-      const double w_keep =
-          smooth01((p - kPushOffIn0) / (kOppositeStrike - kPushOffIn0)) *
-          fade_out;
-      const double w_pull =
-          smooth01((p - kPushOffPull0) / (kOppositeStrike - kPushOffPull0)) *
-          fade_out;
-      if (w_keep <= 0.0) continue;
-      const Side side = static_cast<Side>(s), other = static_cast<Side>(1 - s);
-      const float ground = lowest(other, out[1 - s]).second;
-      // Smallest change of ankle and knee (deg) that puts the trailing sole
-      // on the ground: Gauss-Newton on the height, numerical gradient.
-      auto height = [&](double da, double dk) {
-        LegAngles b = a[s];
-        b.ankle += da;
-        b.knee += dk;
-        return static_cast<double>(
-            lowest(side, chain(side, pelvis_w, b, p)).second);
-      };
-      double da = 0.0, dk = 0.0;
-      for (int it = 0; it < 10; ++it) {
-        const double e = height(da, dk) - ground;
-        if (std::abs(e) < 1e-5) break;
-        const double h = 0.25;
-        const double ga = (height(da + h, dk) - height(da - h, dk)) / (2.0 * h);
-        const double gk = (height(da, dk + h) - height(da, dk - h)) / (2.0 * h);
-        const double g2 = ga * ga + gk * gk;
-        if (g2 < 1e-14) break;
-        da = std::clamp(da - e * ga / g2, -40.0, 40.0);
-        dk = std::clamp(dk - e * gk / g2, -40.0, 40.0);
-      }
-      const double w = lowest(side, out[s]).second > ground ? w_keep : w_pull;
-      LegAngles b = a[s];
-      b.ankle += w * da;
-      b.knee += w * dk;
-      out[s] = chain(side, pelvis_w, b, p);
-    }
+  // The leg as the anchor (its own phase in [0, 0.5]): prescribed, except
+  // that from kPullStart on its toe joint (on the ground) is moved, relative
+  // to the hips, along a cubic that starts with no offset and no rate and
+  // ends with the landing correction (see plan_landing), solved with knee
+  // and ankle.
+  LegChain anchor(Side side, double tau) const {
+    const double t = std::min(leg_phase(side, tau), kOppositeStrike);
+    const LegAngles a = angles(t);
+    const LegChain c = chain(side, tau, a);
+    if (t < kPullStart) return c;
+    const Landing& l = landing_[static_cast<int>(side)];
+    const double u = (t - kPullStart) / (kOppositeStrike - kPullStart);
+    const float h00 = static_cast<float>(u * u * (3.0 - 2.0 * u));
+    const float h11 = static_cast<float>(u * u * (u - 1.0));
+    const Vec2 d = l.offset * h00 + l.rate * h11;  // (y, z)
+    return reach_toe(side, tau, a, c.toe + Vec3(0.0f, d.x, d.y));
   }
 
-  // Share of the left foot in supporting the body horizontally: 1 in left
-  // single support, 0 in left swing, smooth across the double supports.
-  static float left_support(double t) {
-    t = wrap01(t);
-    const double ds = kToeOff - kOppositeStrike;
-    if (t < ds) return static_cast<float>(smooth01(t / ds));
-    if (t < kOppositeStrike) return 1.0f;
-    if (t < kToeOff)
-      return static_cast<float>(1.0 - smooth01((t - kOppositeStrike) / ds));
-    return 0.0f;
+  // The leg with the knee and ankle (deg) changed from `a` so that its toe
+  // joint is at `toe` (relative to the hips) in the sagittal plane (Y and
+  // Z): Newton's method, numerical Jacobian. The thigh keeps its prescribed
+  // angle.
+  LegChain reach_toe(Side side, double tau, const LegAngles& a,
+                     const Vec3& toe) const {
+    auto at = [&](double da, double dk) {
+      LegAngles b = a;
+      b.ankle += da;
+      b.knee += dk;
+      return chain(side, tau, b);
+    };
+    auto miss = [&](double da, double dk) {
+      const Vec3 d = at(da, dk).toe - toe;
+      return Vec2(d.y, d.z);
+    };
+    double da = 0.0, dk = 0.0;
+    for (int it = 0; it < 30; ++it) {
+      const Vec2 e = miss(da, dk);
+      if (glm::length(e) < 1e-7f) break;
+      const double h = 0.05;
+      const Vec2 ja = (miss(da + h, dk) - miss(da - h, dk)) / float(2.0 * h);
+      const Vec2 jk = (miss(da, dk + h) - miss(da, dk - h)) / float(2.0 * h);
+      const double det = double(ja.x) * jk.y - double(jk.x) * ja.y;
+      if (std::abs(det) < 1e-14) break;
+      // Solve [ja jk] (sa, sk) = e.
+      const double sa = (double(e.x) * jk.y - double(jk.x) * e.y) / det;
+      const double sk = (double(ja.x) * e.y - double(e.x) * ja.y) / det;
+      da = std::clamp(da - sa, -60.0, 60.0);
+      dk = std::clamp(dk - sk, -60.0, 60.0);
+    }
+    return at(da, dk);
   }
 
   // Left arm local rotations (shoulder relative to the clavicle, elbow).
@@ -648,16 +690,17 @@ class WalkModel {
             swing_forward(elbow)};
   }
 
-  // Local transforms at phase t; translations are the rest offsets (the
-  // caller sets the hips' translation).
-  void pose(double t, std::vector<Transform>& local) const {
+  // Local transforms at phase tau with the legs `legs`; translations are the
+  // rest offsets (the caller sets the hips' translation).
+  void pose(double tau, const LegChain legs[kSideCount],
+            std::vector<Transform>& local) const {
     local = skeleton_.rest;
-    const Quat pelvis_w = pelvis(t);
+    const Quat pelvis_w = pelvis(tau);
     local[kHips].rotation = pelvis_w;
 
     // Spine: the thorax counter-rotates against the pelvis and stays upright
     // and level; the head looks straight ahead.
-    const Quat trunk_w = yaw_deg(-kTrunkCounter * pelvis_yaw(t)) *
+    const Quat trunk_w = yaw_deg(-kTrunkCounter * pelvis_yaw(tau)) *
                          axis_angle(kTrunkLean, Vec3(1, 0, 0));
     const Quat spine_w = glm::slerp(pelvis_w, trunk_w, 0.5f);
     const Quat head_w(1, 0, 0, 0);
@@ -667,18 +710,16 @@ class WalkModel {
     local[kNeck].rotation = glm::normalize(glm::inverse(trunk_w) * neck_w);
     local[kHead].rotation = glm::normalize(glm::inverse(neck_w) * head_w);
 
-    const auto [ls, le] = left_arm(wrap01(t));
-    const auto [rs, re] = left_arm(wrap01(t + 0.5));
+    const auto [ls, le] = left_arm(wrap01(tau));
+    const auto [rs, re] = left_arm(wrap01(tau + 0.5));
     local[kLeftArm].rotation = ls;
     local[kLeftForeArm].rotation = le;
     local[kRightArm].rotation = mirror(rs);
     local[kRightForeArm].rotation = mirror(re);
 
-    LegChain c[kSideCount];
-    legs(t, c);
     for (int s = 0; s < kSideCount; ++s) {
       const int up = s == 0 ? kLeftUpLeg : kRightUpLeg;
-      const LegTargets& r = c[s].r;
+      const LegTargets& r = legs[s].r;
       local[up].rotation = glm::normalize(glm::inverse(pelvis_w) * r.thigh);
       local[up + 1].rotation = glm::normalize(glm::inverse(r.thigh) * r.shank);
       local[up + 2].rotation = glm::normalize(glm::inverse(r.shank) * r.foot);
@@ -687,6 +728,38 @@ class WalkModel {
   }
 
  private:
+  // The correction of a leg's toe joint (relative to the hips; Y, Z) at the
+  // opposite heel strike and its rate there (per unit of the blend from
+  // kPullStart): it puts the leading heel on the ground, and makes the
+  // body's velocity before the strike (from the anchor's toe) equal to the
+  // one after it (from the leading heel), so the heel lands at rest.
+  struct Landing {
+    Vec2 offset{0.0f}, rate{0.0f};
+  };
+
+  void plan_landing(Side side) {
+    const Side lead = other_side(side);
+    // The walk's phase at which this leg reaches its own phase 0.5.
+    const double strike = side == Side::kLeft ? kOppositeStrike : 0.0;
+    const double e = 1e-5;  // phase step of the velocities
+    const LegChain a0 = prescribed(side, strike - e);
+    const LegChain a1 = prescribed(side, strike);
+    const LegChain l0 = prescribed(lead, strike);
+    const LegChain l1 = prescribed(lead, strike + e);
+    const auto heel = lowest(lead, l0);
+    const float own = lowest(side, a1).second;
+    const Vec3 v_toe = (a1.toe - a0.toe) / static_cast<float>(e);
+    const Vec3 v_heel = (sole_point(lead, l1, heel.first) -
+                         sole_point(lead, l0, heel.first)) /
+                        static_cast<float>(e);
+    const float span = static_cast<float>(kOppositeStrike - kPullStart);
+    Landing& l = landing_[static_cast<int>(side)];
+    l.rate = span * Vec2(v_heel.y - v_toe.y, v_heel.z - v_toe.z);
+    // Height: the leading heel's. Along: half the rate, so the body's speed
+    // changes steadily over the blend (the offset is then u^2 / 2 * rate).
+    l.offset = Vec2(heel.second - own, 0.5f * l.rate.y);
+  }
+
   static Vec3 sole_point(const LegChain& c, const ContactPoint& p) {
     const bool on_toe = p.joint == kLeftToeBase || p.joint == kRightToeBase;
     return on_toe ? c.toe + c.r.toe * p.local : c.ankle + c.r.foot * p.local;
@@ -694,11 +767,13 @@ class WalkModel {
 
   Skeleton skeleton_;
   float stride_scale_;
+  double strike_pitch_ = 0.0, strike_rate_ = 0.0;
   std::vector<ContactPoint> sole_[kSideCount];
+  Landing landing_[kSideCount];
 };
 
 // ---------------------------------------------------------------------------
-// Root motion from the kinematics
+// Root motion from the planted feet
 // ---------------------------------------------------------------------------
 
 // Substeps per frame for integrating the root; even, so that half a cycle is
@@ -706,35 +781,85 @@ class WalkModel {
 // drift per cycle, up to rounding).
 constexpr int kSubsteps = 8;
 
-// Hips translation for each frame: horizontal velocity = minus the velocity,
-// relative to the hips, of the supporting feet's lowest sole points (rolling
-// contact; blended across double support), so the stance foot does not slide;
-// height so the lowest sole point of either foot touches y = 0.
-std::vector<Vec3> solve_root(const WalkModel& model, int frames) {
-  const int m_count = frames * kSubsteps;
-  std::vector<Vec3> hips;
-  Vec2 xz(0.0f);
-  LegChain cur[kSideCount], next[kSideCount];
-  model.legs(0.0, cur);
-  for (int m = 0; m < m_count; ++m) {
-    const double t = static_cast<double>(m) / m_count;
-    const auto l = model.lowest(Side::kLeft, cur[0]);
-    const auto r = model.lowest(Side::kRight, cur[1]);
-    if (m % kSubsteps == 0)
-      hips.emplace_back(xz.x, -std::min(l.second, r.second), xz.y);
-    model.legs(static_cast<double>(m + 1) / m_count, next);
-    const float w = WalkModel::left_support(t + 0.5 / m_count);
-    const Vec3 dl = model.sole_point(Side::kLeft, next[0], l.first) -
-                    model.sole_point(Side::kLeft, cur[0], l.first);
-    const Vec3 dr = model.sole_point(Side::kRight, next[1], r.first) -
-                    model.sole_point(Side::kRight, cur[1], r.first);
-    const Vec3 d = w * dl + (1.0f - w) * dr;
-    xz -= Vec2(d.x, d.z);
-    cur[0] = next[0];
-    cur[1] = next[1];
-  }
-  return hips;
+// The anchor at phase tau: the left leg over [0, 0.5), the right one after.
+Side anchor_side(double tau) {
+  return wrap01(tau) < kOppositeStrike ? Side::kLeft : Side::kRight;
 }
+
+class Walk {
+ public:
+  Walk(const WalkModel& model, int frames)
+      : model_(model), substeps_(frames * kSubsteps) {
+    solve_root();
+    // Where each toe joint is planted when its leg starts to trail: the left
+    // at 0.5, the right at 0 (it has anchored the end of the cycle before).
+    const int half = substeps_ / 2;
+    planted_[0] = hips_[half] + model_.anchor(Side::kLeft, 0.5).toe;
+    planted_[1] = hips_[0] + model_.anchor(Side::kRight, 0.0).toe;
+  }
+
+  // Hips translation at frame i (of `frames`).
+  Vec3 hips(int frame) const {
+    return hips_[static_cast<size_t>(frame) * kSubsteps];
+  }
+
+  // Both legs at frame i: the anchor as it rolls, the trailing leg with its
+  // toe joint held where it was planted, the swinging leg as prescribed.
+  void legs(int frame, LegChain out[kSideCount]) const {
+    const double tau = static_cast<double>(frame) / (substeps_ / kSubsteps);
+    const Vec3 h = hips(frame);
+    for (int s = 0; s < kSideCount; ++s) {
+      const Side side = static_cast<Side>(s);
+      const double t = leg_phase(side, tau);
+      if (t < kOppositeStrike) {
+        out[s] = model_.anchor(side, tau);
+      } else if (t < kRelease) {
+        const LegAngles a = model_.angles(t);
+        const Vec3 planted = planted_[s] - h;  // relative to the hips
+        Vec3 goal = planted;
+        if (t > kToeOff) {
+          // Lift-off: from the planted toe to the prescribed one, starting
+          // with no speed; never below the ground.
+          const Vec3 free = model_.chain(side, tau, a).toe;
+          const double b = smooth01((t - kToeOff) / (kRelease - kToeOff));
+          goal = planted + static_cast<float>(b) * (free - planted);
+          goal.y = std::max(goal.y, planted.y);
+        }
+        out[s] = model_.reach_toe(side, tau, a, goal);
+      } else {
+        out[s] = model_.prescribed(side, tau);
+      }
+    }
+  }
+
+ private:
+  // Hips translation at every substep: horizontally, minus the motion
+  // (relative to the hips) of the anchor foot's lowest sole point, so that
+  // it rolls on the ground without slipping; vertically, that point on
+  // y = 0.
+  void solve_root() {
+    hips_.resize(substeps_ + 1);
+    Vec2 xz(0.0f);
+    for (int m = 0; m < substeps_; ++m) {
+      const double t0 = static_cast<double>(m) / substeps_;
+      const double t1 = static_cast<double>(m + 1) / substeps_;
+      const Side side = anchor_side(t0);
+      const LegChain c0 = model_.anchor(side, t0);
+      const LegChain c1 = model_.anchor(side, t1);
+      const auto low = model_.lowest(side, c0);
+      hips_[m] = Vec3(xz.x, -low.second, xz.y);
+      const Vec3 d = model_.sole_point(side, c1, low.first) -
+                     model_.sole_point(side, c0, low.first);
+      xz -= Vec2(d.x, d.z);
+    }
+    hips_[substeps_] = Vec3(xz.x, hips_[0].y, xz.y);
+  }
+
+  const WalkModel& model_;
+  int substeps_;
+  std::vector<Vec3> hips_;
+  Vec3 planted_[kSideCount];
+};
 
 SkinnedMesh make_mesh(const Skeleton& skeleton, float k) {
   SkinnedMesh mesh;
@@ -838,16 +963,18 @@ Character make_builtin_walker(const WalkerOptions& options) {
   c.clip_name = "walk";
   c.skeleton = model.skeleton();
 
-  const std::vector<Vec3> hips = solve_root(model, o.frames);
+  const Walk walk(model, o.frames);
   Clip& clip = c.clip;
   clip.fps = o.fps;
   clip.frame_count = o.frames;
   clip.joint_count = kJointCount;
   clip.locals.reserve(static_cast<size_t>(o.frames) * kJointCount);
   std::vector<Transform> local;
+  LegChain legs[kSideCount];
   for (int i = 0; i < o.frames; ++i) {
-    model.pose(static_cast<double>(i) / o.frames, local);
-    local[kHips].translation = hips[i];
+    walk.legs(i, legs);
+    model.pose(static_cast<double>(i) / o.frames, legs, local);
+    local[kHips].translation = walk.hips(i);
     clip.locals.insert(clip.locals.end(), local.begin(), local.end());
   }
   c.mesh = make_mesh(c.skeleton, k);

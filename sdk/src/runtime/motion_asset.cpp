@@ -56,6 +56,13 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
   for (int f = 0; f < n; ++f)
     local_to_model_unchecked(c.skeleton.parents, c.frame(f),
                              std::span(a->model_.data() + static_cast<size_t>(f) * j, j));
+  // Fuzz finding (tests/unit/regression_test.cpp): huge or zero transforms in
+  // a loadable asset overflowed FK and IK to NaN at run time.
+  for (const Transform& m : a->model_)
+    if (!(glm::length(m.translation) <= 1e4f) || !(glm::length(m.scale) <= 1e4f) ||
+        !(std::abs(glm::length(m.rotation) - 1.0f) <= 0.5f))
+      return Status{StatusCode::kInvalidArgument,
+                    "cycle poses must be finite, within 10 km of the root, with near-unit rotations"};
   for (int s = 0; s < kSideCount; ++s) {
     const LegJoints& l = c.legs.legs[s];
     LegGeometry& g = a->legs_[s];

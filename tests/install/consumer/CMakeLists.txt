@@ -24,8 +24,10 @@ endforeach()
 add_executable(consumer_cpp consumer.cpp)
 target_link_libraries(consumer_cpp PRIVATE gait::offline)
 
-# Every installed public header compiles on its own include directories only
-# (the exported ones), one translation unit per header.
+# Every installed public header, all in one translation unit, compiles with
+# the exported include directories only: a header that includes one that was
+# not installed fails here. (One unit, not one per header, keeps this test
+# cheap; whether each header compiles alone is a question for the source tree.)
 get_target_property(gait_include_dirs gait::core INTERFACE_INCLUDE_DIRECTORIES)
 list(GET gait_include_dirs 0 gait_include_dir)
 file(GLOB_RECURSE gait_headers RELATIVE "${gait_include_dir}" "${gait_include_dir}/gait/*.h")
@@ -34,14 +36,12 @@ if(gait_header_count EQUAL 0)
   message(FATAL_ERROR "consumer: no headers under ${gait_include_dir}/gait")
 endif()
 message(STATUS "consumer: ${gait_header_count} installed headers under ${gait_include_dir}/gait")
-set(header_sources "")
+set(all_headers "")
 foreach(h IN LISTS gait_headers)
-  string(MAKE_C_IDENTIFIER "${h}" id)
-  set(src "${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp")
-  file(CONFIGURE OUTPUT "${src}" CONTENT "#include <${h}>\n#include <${h}>  // include guard\n")
-  list(APPEND header_sources "${src}")
+  string(APPEND all_headers "#include <${h}>\n")
 endforeach()
-add_library(consumer_headers OBJECT ${header_sources})
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp" CONTENT "${all_headers}" @ONLY)
+add_library(consumer_headers OBJECT "${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp")
 target_link_libraries(consumer_headers PRIVATE gait::offline)
 
 if(GAIT_EXPECT_C)

@@ -1,0 +1,30 @@
+# cmake -DEXE=c_embed -DDATA=../shared/data -P run_with_clip.cmake
+# Runs c_embed on the CMU 02_01 walk and requires both characters to finish
+# a lap of their 2 m square in 30 s. Skips without the test data (set
+# GAIT_TEST_DATA), except under CI=true where that is a failure.
+cmake_minimum_required(VERSION 3.25)
+if(DEFINED ENV{GAIT_TEST_DATA} AND NOT "$ENV{GAIT_TEST_DATA}" STREQUAL "")
+  set(DATA "$ENV{GAIT_TEST_DATA}")
+endif()
+set(clip "${DATA}/bvh/cmu_02_01_walk.bvh")
+if(NOT EXISTS "${clip}")
+  if("$ENV{CI}" STREQUAL "true")
+    message(FATAL_ERROR "test data ${clip} is missing (CI=true: that is a failure)")
+  endif()
+  message("SKIPPED: test data ${clip} not found (set GAIT_TEST_DATA)")
+  return()
+endif()
+execute_process(COMMAND "${EXE}" --source "${clip}" --side 2 --seconds 30
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "c_embed failed (${rc}):\n${err}")
+endif()
+foreach(name alice bob)
+  if(NOT out MATCHES "${name} completed ([0-9]+) lap")
+    message(FATAL_ERROR "c_embed did not report ${name}'s laps")
+  endif()
+  if(CMAKE_MATCH_1 LESS 1)
+    message(FATAL_ERROR "${name} did not finish a lap of the square in 30 s")
+  endif()
+endforeach()
