@@ -12,10 +12,12 @@
 #          --parallel P                harnesses run P at a time (default 1)
 #          --no-build                  use the build as it is
 # Harnesses: gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
+#            (the C API) gait_fuzz_controller_cpp (the same inputs, C++ API)
 #
-# The build is $GAIT_ASAN_BUILD_DIR (default build/sanitize-asan: clang-14,
-# -fsanitize=fuzzer-no-link,address,undefined on the whole SDK, the same
-# build scripts/sanitizers.sh asan uses). Each harness keeps a working corpus
+# The build is $GAIT_FUZZ_BUILD_DIR (default build/fuzz: clang-14 with
+# -fsanitize=fuzzer-no-link,address,undefined on the whole SDK, so coverage
+# guides the fuzzer through it; only the harnesses and what they link are
+# built). Each harness keeps a working corpus
 # in <build>/fuzz_corpus/<harness> (grows across runs; never in the repo),
 # seeded from <build>/tests/fuzz/seeds/ (written by the build from
 # ../shared/data and generated files). A crash leaves its input in
@@ -27,22 +29,23 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
-BUILD=${GAIT_ASAN_BUILD_DIR:-$ROOT/build/sanitize-asan}
+BUILD=${GAIT_FUZZ_BUILD_DIR:-$ROOT/build/fuzz}
 CC_BIN=${GAIT_FUZZ_CC:-clang-14}
 CXX_BIN=${GAIT_FUZZ_CXX:-clang++-14}
-ALL_HARNESSES=(gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller)
+ALL_HARNESSES=(gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
+               gait_fuzz_controller_cpp)
 # Bounded CI runs per harness, chosen so that the four together take about
 # 10 minutes on a busy 2-core machine (see the report of issue #8).
 declare -A CI_RUNS=([gait_fuzz_bvh]=200000 [gait_fuzz_gltf]=60000 [gait_fuzz_asset]=100000
-                    [gait_fuzz_controller]=20000)
+                    [gait_fuzz_controller]=20000 [gait_fuzz_controller_cpp]=10000)
 # Input size limits (bytes): big enough for the largest generated seed of
 # each kind, small enough to keep executions fast. Larger seeds (the shared
 # files) are cut to this size by libFuzzer.
 declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=32768 [gait_fuzz_asset]=20000
-                    [gait_fuzz_controller]=600)
+                    [gait_fuzz_controller]=600 [gait_fuzz_controller_cpp]=600)
 declare -A DICT=([gait_fuzz_bvh]=tests/fuzz/bvh.dict [gait_fuzz_gltf]=tests/fuzz/gltf.dict)
 declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_asset]=asset
-                  [gait_fuzz_controller]=controller)
+                  [gait_fuzz_controller]=controller [gait_fuzz_controller_cpp]=controller)
 
 mode=runs
 amount=1000000

@@ -11,19 +11,22 @@
 #   scripts/sanitizers.sh        both, asan first
 #
 # Builds: $GAIT_ASAN_BUILD_DIR (default build/sanitize-asan) and
-# $GAIT_TSAN_BUILD_DIR (default build/sanitize-tsan), clang-14, -O1 -g with
-# asserts on, benchmarks and samples off. The ASan build also instruments the
-# SDK with -fsanitize=fuzzer-no-link so that scripts/fuzz.sh --ci reuses it
-# instead of compiling the SDK a third time. Any sanitizer report fails the
-# test it happens in (halt_on_error / abort_on_error), so ctest goes red.
+# $GAIT_TSAN_BUILD_DIR (default build/sanitize-tsan), with GCC (the default
+# compiler; clang's static sanitizer runtimes cannot link the C API's
+# libgait_c.so, which is linked with --no-undefined), -O1 -g with asserts
+# on, benchmarks and samples off. The ASan build also builds the fuzz
+# harnesses in replay mode (-DGAIT_BUILD_FUZZERS=ON): ctest replays their
+# seed corpora under ASan+UBSan and checks docs/errors.md. The libFuzzer
+# runs themselves are scripts/fuzz.sh (clang). Any sanitizer report fails
+# the test it happens in (halt_on_error / abort_on_error), so ctest goes red.
 # Prints how long each phase took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 ASAN_BUILD=${GAIT_ASAN_BUILD_DIR:-$ROOT/build/sanitize-asan}
 TSAN_BUILD=${GAIT_TSAN_BUILD_DIR:-$ROOT/build/sanitize-tsan}
-CC_BIN=${GAIT_SAN_CC:-clang-14}
-CXX_BIN=${GAIT_SAN_CXX:-clang++-14}
+CC_BIN=${GAIT_SAN_CC:-gcc}
+CXX_BIN=${GAIT_SAN_CXX:-g++}
 JOBS=${GAIT_SAN_JOBS:-2}
 TSAN_TESTS=${TSAN_TESTS:-'Thread|Concurrent|Parallel|Bake'}
 
@@ -41,7 +44,6 @@ common=(-DCMAKE_BUILD_TYPE=RelWithDebInfo
 run_asan() {
   phase "ASan+UBSan: configure and build ($ASAN_BUILD)"
   CC=$CC_BIN CXX=$CXX_BIN cmake -S "$ROOT" -B "$ASAN_BUILD" "${common[@]}" \
-    -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link" \
     -DGAIT_SANITIZE=ON -DGAIT_BUILD_FUZZERS=ON >/dev/null
   cmake --build "$ASAN_BUILD" -j"$JOBS"
   took
@@ -55,7 +57,8 @@ run_asan() {
 run_tsan() {
   phase "TSan: configure and build ($TSAN_BUILD)"
   CC=$CC_BIN CXX=$CXX_BIN cmake -S "$ROOT" -B "$TSAN_BUILD" "${common[@]}" \
-    -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_C_FLAGS="-fsanitize=thread" \
+    -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" \
+    -DCMAKE_C_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=thread" \
     -DGAIT_SANITIZE=OFF -DGAIT_BUILD_FUZZERS=OFF >/dev/null
   cmake --build "$TSAN_BUILD" -j"$JOBS"

@@ -3,7 +3,7 @@
  *   doc_example              bakes the built-in walker on a small grid
  *   doc_example walk.gait    loads a baked asset (e.g. from `gait bake`)
  *
- * Returns 0 when the character arrived, 1 on an error or if it did not. */
+ * Returns 0 unless a call failed. */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   gait_vec2 target = {0.0f, 3.0f}; /* 3 m ahead: a new character faces +Z */
   gait_range speeds;
   int32_t joints = 0;
-  int tick, arrived = 0;
+  int tick, arrived = 0, status = EXIT_FAILURE;
   const float dt = 1.0f / 60.0f;
 
   err.message = text;
@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
              state.position.x, state.position.z, state.speed,
              state.feet[GAIT_SIDE_LEFT].locked ? "planted" : "moving");
   }
-  printf(arrived ? "arrived\n" : "did not arrive\n");
+  printf(arrived ? "arrived\n" : "did not arrive in 30 s\n");
+  status = EXIT_SUCCESS;
 
 done:
   /* Destroy in any order; NULL is fine. */
@@ -102,5 +103,5 @@ done:
   gait_controller_destroy(character);
   gait_asset_destroy(asset);
   free(pose);
-  return arrived ? EXIT_SUCCESS : EXIT_FAILURE;
+  return status;
 }

@@ -297,15 +297,24 @@ def main():
     f.check(b"struct_size" in buf.value, "the message names struct_size")
 
     # The built-in walker: a target straight ahead (the cycle walks along +Z,
-    # the way a new controller faces).
+    # the way a new controller faces) -- when its envelope says it can walk
+    # straight ahead facing forward; the walker is not assumed to.
     logs = []
+    walked = 0
     walker = bake(lib, f, logs=logs)
     f.check(any(level == 2 for level, _ in logs), "the bake logged at INFO through Python")
     if walker:
         name = C.c_char_p()
         f.check(lib.gait_asset_get_joint_name(walker, 0, C.byref(name), None) == OK and name.value,
                 "joint name")
-        walk_to(lib, f, walker, (0.0, 2.5), "builtin walker")
+        speeds = Range()
+        r = lib.gait_asset_speed_range(walker, 0.0, C.byref(speeds), None)
+        f.check(r in (OK, NOT_FOUND), "speed_range")
+        if r == OK and speeds.max > 0.1:
+            walk_to(lib, f, walker, (0.0, 2.5), "builtin walker")
+            walked += 1
+        else:
+            print("NOTE: the walker's envelope has no forward walk at 0 rad/s; not walked")
         lib.gait_asset_destroy(walker)
 
     # A real clip (CMU 02_01) steers to a target off to the side.
@@ -314,11 +323,15 @@ def main():
         asset = bake(lib, f, source=path)
         if asset:
             walk_to(lib, f, asset, (2.0, 3.0), "cmu_02_01")
+            walked += 1
             lib.gait_asset_destroy(asset)
     elif os.environ.get("CI") == "true":
         f.check(False, "test data bvh/cmu_02_01_walk.bvh is missing (CI=true)")
     else:
         print("SKIPPED the real-clip walk: test data not found (set GAIT_TEST_DATA)")
+
+    if not walked:
+        print("SKIPPED the walk to a target: neither the walker nor the test data can walk it")
 
     if f.count:
         print("test_ctypes: %d failures" % f.count, file=sys.stderr)

@@ -14,18 +14,21 @@ if(NOT TARGET glfw OR NOT TARGET PkgConfig::GAIT_IMGUI OR NOT TARGET PkgConfig::
   return()
 endif()
 
+# sdk/'s GAIT_WARNINGS is not visible from here.
+set(WALK_TO_CLICK_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+
 # The script parser stands alone so it can be tested without a window.
 add_library(walk_to_click_script STATIC script.cpp)
 target_include_directories(walk_to_click_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(walk_to_click_script PUBLIC gait_core)
-target_compile_options(walk_to_click_script PRIVATE ${GAIT_WARNINGS})
+target_compile_options(walk_to_click_script PRIVATE ${WALK_TO_CLICK_WARNINGS})
 
 add_executable(walk_to_click main.cpp app.cpp app_ui.cpp renderer.cpp walk_session.cpp)
 set_target_properties(walk_to_click PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(walk_to_click PRIVATE
   walk_to_click_script gait_offline nlohmann_json::nlohmann_json CLI11::CLI11
   PkgConfig::GAIT_IMGUI glfw PkgConfig::GAIT_EPOXY ${CMAKE_DL_LIBS} Threads::Threads)
-target_compile_options(walk_to_click PRIVATE ${GAIT_WARNINGS})
+target_compile_options(walk_to_click PRIVATE ${WALK_TO_CLICK_WARNINGS})
 
 # Tests (label "sample").
 if(GAIT_BUILD_TESTS)
@@ -39,6 +42,15 @@ if(GAIT_BUILD_TESTS)
                      --exe $<TARGET_FILE:walk_to_click>
                      --out ${CMAKE_CURRENT_BINARY_DIR}/click_test)
     set_tests_properties(walk_to_click_xvfb PROPERTIES
+      LABELS sample SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
+    # The same with a skinned, textured glTF character from the test data
+    # (skipped without ../shared/data, failed without it under CI=true).
+    add_test(NAME walk_to_click_xvfb_gltf
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/click_test.py
+                     --exe $<TARGET_FILE:walk_to_click>
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/click_test_gltf
+                     --data-file gltf/CesiumMan.glb --source-dir ${PROJECT_SOURCE_DIR})
+    set_tests_properties(walk_to_click_xvfb_gltf PROPERTIES
       LABELS sample SKIP_RETURN_CODE 77 TIMEOUT 150 RUN_SERIAL TRUE)
   endif()
   find_package(GTest QUIET)

@@ -114,9 +114,13 @@ void App::poll_loader() {
   std::optional<Result<std::shared_ptr<const LoadedCharacter>>> r = loader_.take();
   if (!r) return;
   state_dirty_ = true;
+  // Unattended runs (--frames, --script) end when the first load fails;
+  // a user at the window can pick another file.
+  const bool unattended = options_.frames > 0 || !options_.script.empty();
   if (!r->ok()) {
     error_ = r->status().to_string();
     std::fprintf(stderr, "walk_to_click: %s\n", error_.c_str());
+    if (unattended && !session_.ready()) quit_ = true;
     return;
   }
   std::shared_ptr<const LoadedCharacter> loaded = r->value();
@@ -127,6 +131,7 @@ void App::poll_loader() {
   if (Status st = session_.start(loaded, s); !st.ok()) {
     error_ = st.to_string();
     std::fprintf(stderr, "walk_to_click: %s\n", error_.c_str());
+    if (unattended && !session_.ready()) quit_ = true;
     return;
   }
   const Character& ch = loaded->character;
@@ -490,11 +495,9 @@ void App::on_scroll(GLFWwindow* w, double, double dy) {
 void App::on_key(GLFWwindow* w, int key, int, int action, int) {
   App* app = static_cast<App*>(glfwGetWindowUserPointer(w));
   if (action != GLFW_PRESS) return;
-  if (key == GLFW_KEY_ESCAPE) {
-    app->quit_ = true;
-    return;
-  }
+  // Keys typed into the panel (the file path) are the panel's.
   if (app->imgui_ready_ && ImGui::GetIO().WantCaptureKeyboard) return;
+  if (key == GLFW_KEY_ESCAPE) app->quit_ = true;
   if (key == GLFW_KEY_SPACE) app->paused_ = !app->paused_;
   if (key == GLFW_KEY_PERIOD) {
     app->paused_ = true;

@@ -149,22 +149,35 @@ void App::draw_overlays_3d() {
       renderer_.draw_ring(Vec3(f.lock_position.x, 0.014f, f.lock_position.z), 0.0f, 0.05f * s,
                           Vec4(1.0f, 0.92f, 0.3f, 0.95f));
   }
-  if (overlays_.capsules) {
-    for (int side = 0; side < kSideCount; ++side) {
-      const LegJoints& l = cycle.legs.legs[side];
-      const LegGeometry& g = asset.leg(static_cast<Side>(side));
-      const Vec3 hip = w[l.upper].translation, knee = w[l.lower].translation,
-                 ankle = w[l.foot].translation;
-      const Vec3 tip = g.tip != kNoJoint ? w[g.tip].translation : ankle;
-      const Vec4 col = side == 0 ? Vec4(0.2f, 0.6f, 1.0f, 0.35f) : Vec4(1.0f, 0.35f, 0.3f, 0.35f);
-      renderer_.draw_capsule(hip, knee, g.thigh_radius, col);
-      renderer_.draw_capsule(knee, ankle, g.shin_radius, col);
-      renderer_.draw_capsule(ankle, tip, g.foot_radius, col);
-    }
-  }
   renderer_.end_translucent();
 
-  // Through the body: lock pins, IK goals, bones.
+  // Leg capsules lie inside the legs: drawn over the body in their own depth
+  // layer (a depth-only pass first, so only their nearest surface blends).
+  if (overlays_.capsules) {
+    auto capsules = [&] {
+      for (int side = 0; side < kSideCount; ++side) {
+        const LegJoints& l = cycle.legs.legs[side];
+        const LegGeometry& g = asset.leg(static_cast<Side>(side));
+        const Vec3 hip = w[l.upper].translation, knee = w[l.lower].translation,
+                   ankle = w[l.foot].translation;
+        const Vec3 tip = g.tip != kNoJoint ? w[g.tip].translation : ankle;
+        const Vec4 col =
+            side == 0 ? Vec4(0.2f, 0.6f, 1.0f, 0.45f) : Vec4(1.0f, 0.35f, 0.3f, 0.45f);
+        renderer_.draw_capsule(hip, knee, g.thigh_radius, col);
+        renderer_.draw_capsule(knee, ankle, g.shin_radius, col);
+        renderer_.draw_capsule(ankle, tip, g.foot_radius, col);
+      }
+    };
+    renderer_.clear_depth();
+    renderer_.set_color_write(false);
+    capsules();
+    renderer_.set_color_write(true);
+    renderer_.begin_translucent();
+    capsules();
+    renderer_.end_translucent();
+  }
+
+  // Through the body: bones, lock pins, IK goals.
   renderer_.set_xray(true);
   if (overlays_.skeleton) {
     for (size_t j = 0; j < w.size(); ++j) {
@@ -260,9 +273,10 @@ void App::draw_panel() {
       ImGui::TextDisabled("%d joints, %s, clip '%s'", l.character.skeleton.joint_count(),
                           l.character.mesh ? "skinned mesh" : "no mesh (capsule body)",
                           l.character.clip_name.c_str());
-      ImGui::TextDisabled("cycle: %d frames at %.0f fps, %.2f m/s, stride %.2f m",
-                          l.analysis.cycle.frame_count, l.analysis.cycle.fps,
-                          l.analysis.report.speed_mps, l.analysis.report.stride_length_m);
+      ImGui::TextDisabled("cycle: %d frames at %.0f fps, %.2f m/s,", l.analysis.cycle.frame_count,
+                          l.analysis.cycle.fps, l.analysis.report.speed_mps);
+      ImGui::TextDisabled("  stride %.2f m, double support %.0f %%", l.analysis.report.stride_length_m,
+                          100.0f * l.analysis.report.double_support_fraction);
       ImGui::TextDisabled("bake: %d samples, %d valid, %.1f s", l.bake_stats.samples,
                           l.bake_stats.valid, l.bake_stats.seconds);
     }

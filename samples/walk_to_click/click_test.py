@@ -28,8 +28,8 @@ import time
 SKIP = 77
 # Plain clicks, each walked to the end before the next; then one
 # shift-click path (a target and two appended waypoints).
-CLICKS = [(2.0, 2.5), (-1.5, 3.0), (0.5, 0.0)]
-SHIFT_PATH = [(2.5, -1.5), (3.5, 1.0), (1.5, 2.5)]
+CLICKS = [(1.0, -3.0), (-2.0, -1.5), (0.0, 1.0)]
+SHIFT_PATH = [(1.0, 0.5), (-1.0, -2.5), (-2.5, 0.5)]
 REACH_M = 0.3        # the character must come this close to each target
 CLICK_TOL_M = 0.08   # the sample must put the target this close to the aimed point
 
@@ -157,9 +157,22 @@ def main():
     ap.add_argument("--exe", required=True, help="the walk_to_click binary")
     ap.add_argument("--out", required=True, help="folder for the state, screenshot and logs")
     ap.add_argument("--character", default="", help="a glTF/BVH file (default: --builtin)")
+    ap.add_argument("--data-file", default="",
+                    help="a file of the test data: $GAIT_TEST_DATA/FILE, else "
+                         "SOURCE/../shared/data/FILE; skipped without it (failed under CI)")
+    ap.add_argument("--source-dir", default=os.path.join(os.path.dirname(__file__), "..", ".."),
+                    help="the project root, for --data-file")
     ap.add_argument("--time-scale", default="2", help="the sample's --time-scale")
     args = ap.parse_args()
 
+    if args.data_file:
+        env_dir = os.environ.get("GAIT_TEST_DATA", "")
+        data_dir = env_dir or os.path.join(args.source_dir, "..", "shared", "data")
+        path = os.path.join(data_dir, args.data_file)
+        if not os.path.isfile(path):
+            skip_or_fail(f"test data not found: {path} (put the data at ../shared/data beside "
+                         "the project root or set GAIT_TEST_DATA)")
+        args.character = os.path.realpath(path)
     for tool in ("Xvfb", "xdotool"):
         if shutil.which(tool) is None:
             skip_or_fail(f"{tool} is not installed (scripts/install-deps.sh installs it)")

@@ -566,6 +566,13 @@ void Renderer::set_xray(bool on) {
   else glEnable(GL_DEPTH_TEST);
 }
 
+void Renderer::clear_depth() { glClear(GL_DEPTH_BUFFER_BIT); }
+
+void Renderer::set_color_write(bool on) {
+  const GLboolean b = on ? GL_TRUE : GL_FALSE;
+  glColorMask(b, b, b, b);
+}
+
 GLenum Renderer::check_error() {
   GLenum first = GL_NO_ERROR;
   for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError())

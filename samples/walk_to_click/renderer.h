@@ -59,6 +59,9 @@ class Renderer {
   void end_translucent();
   // Overlays that should show through the body (depth test off).
   void set_xray(bool on);
+  // For overlay layers: forget the scene's depth; colour writes on or off.
+  void clear_depth();
+  void set_color_write(bool on);
 
   // The last error the GL reported (GL_NO_ERROR = none), for the log.
   static GLenum check_error();

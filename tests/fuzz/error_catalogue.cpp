@@ -672,6 +672,89 @@ Section asset_section(const Bytes& frozen) {
   return s;
 }
 
+// --------------------------------------------------------- fuzz findings ----
+
+void put_f32(Bytes& b, size_t at, float v) {
+  uint32_t u;
+  std::memcpy(&u, &v, 4);
+  put_u32(b, at, u);
+}
+
+// What the Controller does on an accepted asset: "runs" when a walk, a turn
+// and a stop tick fine with finite outputs (the fuzz harness's check).
+std::string runs(const Bytes& b) {
+  auto asset = read_motion_asset(b, kAssetSource);
+  if (!asset.ok()) return "";
+  auto index = ParamIndex::build(*asset);
+  if (!index.ok()) return " (no qualifying sample)";
+  auto c = Controller::create(*index);
+  if (!c.ok()) return " (controller refused: " + c.status().message() + ")";
+  const float ticks[][4] = {{0.1f, 0.0f, 1.2f, 0.0f}, {0.25f, 0.8f, 0.8f, 0.8f},
+                            {0.5f, 0.0f, 0.0f, 0.8f}};
+  for (const auto& t : ticks) {
+    if (!(*c)->tick(t[0], Vec2(t[1], t[2]), t[3]).ok()) return " (a tick failed)";
+    for (const Transform& m : (*c)->model_pose())
+      if (!is_finite(m.translation) || !std::isfinite(m.rotation.w)) return " (NaN pose)";
+  }
+  return "; the Controller on it runs with finite outputs";
+}
+
+Section findings_section(const Bytes& frozen) {
+  Section s;
+  s.title = "Fuzz findings (fixed, each with a test in `tests/unit/regression_test.cpp`)";
+  s.intro =
+      "Inputs the fuzz harnesses found that crashed, tripped a sanitizer or made the "
+      "Controller put NaN in its outputs, rebuilt on the frozen asset (base and \"resealed\" "
+      "as above; frame and joint numbers are the frozen file's). Before the fixes each of "
+      "these loaded and then failed at run time as the row says; now the loader refuses the "
+      "first five, and the Controller copes with the last three.";
+  const Layout l(frozen);
+  auto local = [&](int frame, int joint) { return l.locals + 40 * (frame * l.joints + joint); };
+  auto row = [&](const std::string& what, const char* test,
+                 const std::function<void(Bytes&)>& change) {
+    Bytes b = frozen;
+    change(b);
+    reseal(b);
+    Row r{what, status_of(read_motion_asset(b, kAssetSource)), test};
+    if (r.status.ok()) r.input += runs(b);
+    s.rows.push_back(r);
+  };
+  row("frame 3 hips scale.y = 1.7e38 (the fuzzer's input, minimized); was: NaN IK residual",
+      "FuzzRegressionAsset.HugeScaleOnTheHips",
+      [&](Bytes& b) { put_f32(b, local(3, 0) + 32, 1.7014118e38f); });
+  row("frame 3 right_lower rotation.w = 6.4e37; was: NaN foot lock",
+      "FuzzRegressionAsset.HugeKneeRotationQuaternion",
+      [&](Bytes& b) { put_f32(b, local(3, 6) + 24, 6.3637394e37f); });
+  row("frame 3 left_upper scale.z = 9.4e10, left_lower translation.z = 3.9e30; was: NaN foot "
+      "lock",
+      "FuzzRegressionAsset.ScaleAndOffsetThatOverflowDownTheLeg", [&](Bytes& b) {
+        put_f32(b, local(3, 1) + 36, 9.3541368e10f);
+        put_f32(b, local(3, 2) + 8, 3.9365517e30f);
+      });
+  row("frame 3 left_upper scale = (1e20, 1e20, 1e20), left_lower scale.x = 1e20; was: NaN "
+      "foot lock",
+      "FuzzRegressionAsset.ScalesWhoseProductOverflows", [&](Bytes& b) {
+        for (int k = 7; k < 10; ++k) put_f32(b, local(3, 1) + 4 * k, 1e20f);
+        put_f32(b, local(3, 2) + 28, 1e20f);
+      });
+  row("root frame 4 z = 7.6e31; was: NaN IK residual", "FuzzRegressionAsset.RootTrajectoryFarAway",
+      [&](Bytes& b) { put_f32(b, l.root + 12 * 4 + 4, 7.5556e31f); });
+  row("box cadence count 100 (3 x 2 x 1 x 100 = 600 grid points over 7 samples); was: "
+      "AddressSanitizer heap-buffer-overflow in the first tick",
+      "FuzzRegressionAsset.BoxWithMoreGridPointsThanSamples",
+      [&](Bytes& b) { put_u32(b, l.box + 12 * 3 + 8, 100); });
+  row("every box count 100000 (10^20 grid points); was: UBSan signed integer overflow in "
+      "`ParamBox::grid_count()`",
+      "FuzzRegressionAsset.BoxWhoseGridCountOverflowsInt", [&](Bytes& b) {
+        for (int a = 0; a < 4; ++a) put_u32(b, l.box + 12 * a + 8, 100000);
+      });
+  row("every box count 65536 (2^64 grid points, 0 in 64-bit arithmetic)",
+      "FuzzRegressionAsset.BoxWhoseGridCountWrapsToZeroIn64Bits", [&](Bytes& b) {
+        for (int a = 0; a < 4; ++a) put_u32(b, l.box + 12 * a + 8, 65536);
+      });
+  return s;
+}
+
 // ----------------------------------------------------------- controller ----
 
 Section controller_section(const Bytes& frozen) {
@@ -733,6 +816,6 @@ int main() {
     return 1;
   }
   gait::print({gait::bvh_section(), gait::gltf_section(), gait::asset_section(frozen),
-               gait::controller_section(frozen)});
+               gait::controller_section(frozen), gait::findings_section(frozen)});
   return 0;
 }

@@ -414,7 +414,8 @@ TEST(AssetFileRoundTrip, UnusualFloatsAreBitExact) {
   Cycle c = make_cycle();
   c.locals[3].translation.x = -0.0f;
   c.locals[4].translation.z = std::numeric_limits<float>::denorm_min();
-  c.locals[5].scale.y = std::numeric_limits<float>::max();
+  // (Poses are bounded since a fuzz finding: an extreme but valid scale.)
+  c.locals[5].scale.y = 1.0f + std::numeric_limits<float>::epsilon();
   c.locals[6].rotation.y = -std::numeric_limits<float>::min();  // smallest normal
   std::vector<QualitySample> samples = make_samples();
   samples[0].min_separation = -0.0f;

@@ -10,13 +10,20 @@
 #include "gait/offline/leg_map_detect.h"
 #include "gait/runtime/controller.h"
 #include "gait/runtime/path_follower.h"
+#include "test_support.h"
 
 namespace gait {
 namespace {
 
+// A small bake of the CMU 02_01 walk (the built-in walker's rocker foot is
+// not planted yet; see tests/clip_cases.h).
 std::shared_ptr<const ParamIndex> small_index() {
   static std::shared_ptr<const ParamIndex> index = [] {
-    Character ch = builtin_character();
+    const auto dir = test::data_dir();
+    if (dir.empty()) return std::shared_ptr<const ParamIndex>();
+    Result<Character> imported = import_character((dir / "bvh/cmu_02_01_walk.bvh").string());
+    if (!imported.ok()) return std::shared_ptr<const ParamIndex>();
+    Character ch = std::move(imported).value();
     Result<LegMap> legs = detect_leg_map(ch.skeleton);
     Result<CycleAnalysis> a = analyze_cycle(ch, *legs);
     BakeOptions o;
@@ -47,11 +54,13 @@ std::unique_ptr<Controller> make() {
   return c.ok() ? std::move(c).value() : nullptr;
 }
 
-#define MAKE_CONTROLLER(c) \
-  auto c = make();         \
+#define MAKE_CONTROLLER(c)     \
+  GAIT_REQUIRE_DATA(data_dir_); \
+  auto c = make();             \
   ASSERT_NE(c, nullptr)
 
 TEST(Controller, CreateRejectsNullIndexAndBadSettings) {
+  GAIT_REQUIRE_DATA(data_dir_);
   ASSERT_NE(small_index(), nullptr) << "the built-in walker's bake has no valid sample";
   EXPECT_EQ(Controller::create(nullptr).status().code(), StatusCode::kInvalidArgument);
   ControllerSettings s;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gait/runtime/asset_file.h"
+#include "gait/runtime/cycle.h"
 #include "gait/runtime/controller.h"
 #include "gait/runtime/param_index.h"
 #include "test_support.h"
@@ -77,56 +78,87 @@ Bytes with_local(int frame, int joint, int component, float value) {
   return b;
 }
 
-void expect_degenerate_pose_rejected(const Bytes& b) {
+// Byte offset of root frame `i` (x, z, yaw: 3 floats).
+size_t root_offset(const Bytes& b, int i) {
+  const uint32_t joints = get_u32(b, kAssetHeaderSize);
+  const size_t locals = local_offset(b, 0, 0);
+  const uint32_t frames = get_u32(b, locals - 4);
+  return locals + 40 * static_cast<size_t>(frames) * joints + 12 * static_cast<size_t>(i);
+}
+
+void expect_rejected(const Bytes& b, const std::string& why) {
   auto r = read_motion_asset(b, "fuzz.gait");
-  ASSERT_FALSE(r.ok()) << "loaded an asset whose poses overflow to NaN at run time";
+  ASSERT_FALSE(r.ok()) << "loaded an asset on which the Controller produces NaN";
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().to_string();
-  EXPECT_NE(r.status().message().find("asset content is invalid: cycle poses must be finite"),
+  EXPECT_NE(r.status().message().find("fuzz.gait: asset content is invalid: " + why),
             std::string::npos)
       << r.status().message();
 }
 
-// Finding 1 (gait_fuzz_asset). read_motion_asset() accepted any finite float
-// in a local transform, so an asset with a zero rotation, a huge scale or a
-// huge translation loaded; the Controller over it then produced NaN poses
-// (FK overflowed, glm::normalize of a zero quaternion), breaking its "no
-// NaN ever reaches the outputs" promise. MotionAsset::prepare() now refuses
-// model-space transforms that are not finite, lie beyond 10 km, or have a
-// rotation far from unit length.
-TEST(FuzzRegressionAsset, ZeroRotationQuaternionIsRejected) {
+const char kBadPose[] = "cycle poses must be finite, within 10 km of the root";
+const char kBadRoot[] = "cycle root trajectory is not finite or beyond 10 km";
+
+// Finding 1 (gait_fuzz_asset, "bad ik residual" / "non-finite model pose" /
+// "non-finite lock position"). read_motion_asset() accepted any finite float
+// in a cycle's local transforms and root trajectory, so assets whose numbers
+// are finite but absurd loaded; the Controller on them then put NaN in its
+// pose, foot locks and IK residual (FK and IK overflowed float), breaking
+// "no NaN ever reaches the outputs". Every input below was checked to do
+// that before the fix. Now MotionAsset::prepare() refuses model-space
+// transforms that are not finite, lie beyond 10 km or have a rotation far
+// from unit length, and Cycle::validate() refuses a root trajectory beyond
+// 10 km, so the loader answers kCorrupt.
+
+TEST(FuzzRegressionAsset, HugeScaleOnTheHips) {
+  // The fuzzer's own input, minimized to the one float that matters.
+  expect_rejected(with_local(3, 0, 8, 1.7014118e38f), kBadPose);  // frame 3 hips scale.y
+}
+
+TEST(FuzzRegressionAsset, HugeKneeRotationQuaternion) {
+  // Found on the CMU asset (RightLeg); the same edit on the frozen file.
+  expect_rejected(with_local(3, 6, 6, 6.3637394e37f), kBadPose);  // right_lower rotation.w
+}
+
+TEST(FuzzRegressionAsset, ScaleAndOffsetThatOverflowDownTheLeg) {
   Bytes b = frozen_bytes();
-  const size_t at = local_offset(b, 2, 1);  // frame 2, left_upper
-  for (int k = 3; k < 7; ++k) put_f32(b, at + 4 * k, 0.0f);
+  put_f32(b, local_offset(b, 3, 1) + 4 * 9, 9.3541368e10f);  // left_upper scale.z
+  put_f32(b, local_offset(b, 3, 2) + 4 * 2, 3.9365517e30f);  // left_lower translation.z
   reseal(b);
-  expect_degenerate_pose_rejected(b);
+  expect_rejected(b, kBadPose);
 }
 
-TEST(FuzzRegressionAsset, HugeRotationQuaternionIsRejected) {
-  expect_degenerate_pose_rejected(with_local(4, 7, 4, -1.34e8f));  // right_foot rotation.y
-}
-
-TEST(FuzzRegressionAsset, HugeScaleIsRejected) {
-  expect_degenerate_pose_rejected(with_local(2, 0, 8, 1.7e38f));  // hips scale.y
-}
-
-TEST(FuzzRegressionAsset, ScaleThatOverflowsDownTheChainIsRejected) {
-  // 1e20 is finite; its product with the children's offsets is not.
+TEST(FuzzRegressionAsset, ScalesWhoseProductOverflows) {
+  // 1e20 is finite; the product of two of them along the chain is not.
   Bytes b = frozen_bytes();
   for (int k = 7; k < 10; ++k) put_f32(b, local_offset(b, 3, 1) + 4 * k, 1e20f);
   put_f32(b, local_offset(b, 3, 2) + 4 * 7, 1e20f);
   reseal(b);
-  expect_degenerate_pose_rejected(b);
+  expect_rejected(b, kBadPose);
 }
 
-TEST(FuzzRegressionAsset, HugeTranslationIsRejected) {
-  expect_degenerate_pose_rejected(with_local(2, 0, 2, -2.0e8f));  // hips translation.z
+TEST(FuzzRegressionAsset, RootTrajectoryFarAway) {
+  // Found on the CMU asset (root frame 6 z = 7.6e31); frame 4 of the frozen file.
+  Bytes b = frozen_bytes();
+  put_f32(b, root_offset(b, 4) + 4, 7.5556e31f);
+  reseal(b);
+  expect_rejected(b, kBadRoot);
 }
 
-TEST(FuzzRegressionAsset, FrozenAssetStillLoadsAndRunsFinite) {
-  // The check must not refuse real content: the frozen file (whose knee
-  // rotations are deliberately not quite unit length) loads, and a
-  // controller on it stays finite through the same ticks the harness uses.
-  auto asset = read_motion_asset(frozen_bytes(), "asset_v1_small.gait");
+// Byte offset of the parameter box (4 axes of min f32, max f32, count i32).
+size_t box_offset(const Bytes& b) {
+  const uint32_t frames = get_u32(b, local_offset(b, 0, 0) - 4);
+  // root frames, phases, settings
+  return root_offset(b, 0) + 12 * (frames + 1) + 2 * frames + 4 * 9;
+}
+
+void put_i32(Bytes& b, size_t at, int32_t v) {
+  for (int k = 0; k < 4; ++k) b[at + k] = static_cast<uint8_t>(static_cast<uint32_t>(v) >> (8 * k));
+}
+
+// Loads `b`, and ticks a Controller on it through a walk, a turn and a stop:
+// every tick succeeds and every output stays finite.
+void expect_loads_and_runs(const Bytes& b) {
+  auto asset = read_motion_asset(b, "fuzz.gait");
   ASSERT_TRUE(asset.ok()) << asset.status().to_string();
   auto index = ParamIndex::build(*asset);
   ASSERT_TRUE(index.ok()) << index.status().to_string();
@@ -142,7 +174,54 @@ TEST(FuzzRegressionAsset, FrozenAssetStillLoadsAndRunsFinite) {
                   std::isfinite(m.rotation.y) && std::isfinite(m.rotation.z));
     }
     EXPECT_TRUE(is_finite((*c)->root_transform().translation));
+    for (Side s : {Side::kLeft, Side::kRight}) {
+      EXPECT_TRUE(is_finite((*c)->foot(s).ankle_position));
+      EXPECT_TRUE(std::isfinite((*c)->foot(s).ik_residual));
+    }
   }
+}
+
+// Finding 2 (gait_fuzz_asset: AddressSanitizer heap-buffer-overflow, a read
+// in QualitySample::valid() from Controller::update_target()). The first
+// box.grid_count() samples of a baked asset are its grid (ParamBox), and
+// the Controller reads a matched sample's grid neighbours by grid index.
+// Nothing guarantees a loaded asset has that many samples (MotionAsset::
+// create() accepts any box, which the ParamIndex tests rely on), so a box of
+// 3 x 2 x 1 x 100 = 600 points over the file's 7 samples loaded and the
+// first tick read past the end of the samples. The Controller now uses grid
+// neighbours only when the samples hold the whole grid. (Without the fix
+// this test fails under ASan, as in scripts/sanitizers.sh; a plain build
+// reads stray memory silently.)
+TEST(FuzzRegressionAsset, BoxWithMoreGridPointsThanSamples) {
+  Bytes b = frozen_bytes();
+  put_i32(b, box_offset(b) + 12 * 3 + 8, 100);  // cadence count 1 -> 100
+  reseal(b);
+  expect_loads_and_runs(b);
+}
+
+// Finding 3 (UndefinedBehaviorSanitizer: signed integer overflow in
+// ParamBox::grid_count(), called by Controller::update_target()). Each axis
+// count may be up to 100000, so their product overflowed int. The
+// Controller now computes it without integer overflow.
+TEST(FuzzRegressionAsset, BoxWhoseGridCountOverflowsInt) {
+  Bytes b = frozen_bytes();
+  for (int axis = 0; axis < 4; ++axis) put_i32(b, box_offset(b) + 12 * axis + 8, 100000);
+  reseal(b);
+  expect_loads_and_runs(b);
+}
+
+TEST(FuzzRegressionAsset, BoxWhoseGridCountWrapsToZeroIn64Bits) {
+  // 65536^4 = 2^64: a 64-bit product would wrap to 0.
+  Bytes b = frozen_bytes();
+  for (int axis = 0; axis < 4; ++axis) put_i32(b, box_offset(b) + 12 * axis + 8, 65536);
+  reseal(b);
+  expect_loads_and_runs(b);
+}
+
+TEST(FuzzRegressionAsset, FrozenAssetStillLoadsAndRunsFinite) {
+  // The checks must not refuse real content: the frozen file (whose knee
+  // rotations are deliberately not quite unit length) loads and runs.
+  expect_loads_and_runs(frozen_bytes());
 }
 
 }  // namespace

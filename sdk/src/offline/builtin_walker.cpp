@@ -173,19 +173,19 @@ constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
 // tilt (kPelvisTilt) makes the thigh +21 .. -23 deg against the vertical.
 const PeriodicSpline& hip_curve() {
   static const PeriodicSpline s{
-      {0.00, 32.0}, {0.06, 31.0}, {0.12, 28.0},  {0.20, 20.0},  {0.30, 9.5},
-      {0.40, -1.0}, {0.47, -8.5}, {0.52, -12.5}, {0.57, -10.0}, {0.62, -1.5},
-      {0.70, 12.0}, {0.78, 25.0}, {0.86, 32.5},  {0.92, 34.0}};
+      {0.00, 30.5}, {0.06, 29.0}, {0.12, 25.5},  {0.20, 17.5},  {0.30, 6.5},
+      {0.40, -3.0}, {0.47, -8.5}, {0.52, -11.5}, {0.57, -10.0}, {0.62, -1.5},
+      {0.70, 12.0}, {0.78, 25.0}, {0.86, 32.5},  {0.92, 33.5}};
   return s;
 }
 // Knee flexion (+): 4 at heel strike, ~18 loading response, ~5 late in mid
 // stance, ~32 at toe-off, ~62 peak in swing.
 const PeriodicSpline& knee_curve() {
   static const PeriodicSpline s{
-      {0.00, 4.0},  {0.06, 11.0}, {0.13, 17.5},  {0.22, 14.0}, {0.30, 9.0},
+      {0.00, 7.5},  {0.06, 12.5}, {0.13, 17.5},  {0.22, 14.0}, {0.30, 9.0},
       {0.38, 5.5},  {0.46, 4.5},  {0.51, 6.5},   {0.56, 13.0}, {0.59, 23.0},
       {0.62, 35.0}, {0.66, 47.0}, {0.715, 61.0}, {0.77, 60.0}, {0.83, 45.0},
-      {0.90, 19.0}, {0.95, 5.0}};
+      {0.90, 19.0}, {0.95, 4.0}};
   return s;
 }
 // Ankle dorsiflexion (+) / plantarflexion (-): 0 at heel strike, ~-6 after
@@ -194,9 +194,9 @@ const PeriodicSpline& knee_curve() {
 // keeps the sole flat (see WalkModel::angles), within ~4 deg of these keys.
 const PeriodicSpline& ankle_curve() {
   static const PeriodicSpline s{
-      {0.00, 0.0},  {0.07, -6.0}, {0.15, -1.0}, {0.25, 4.0},   {0.35, 7.5},
+      {0.00, -4.0}, {0.07, -6.0}, {0.15, -1.0}, {0.25, 4.0},   {0.35, 7.5},
       {0.45, 11.0}, {0.51, 7.5},  {0.56, -0.5}, {0.62, -16.0}, {0.66, -16.5},
-      {0.72, -6.0}, {0.80, 5.5},  {0.86, 6.0},  {0.93, 2.5}};
+      {0.72, -6.0}, {0.80, 5.5},  {0.86, 6.0},  {0.93, 1.0}};
   return s;
 }
 // Pelvic obliquity (+ = the right, swinging side drops), ~5 deg in the left
@@ -208,7 +208,7 @@ const PeriodicSpline& obliquity_curve() {
   return s;
 }
 
-constexpr double kPelvisTilt = 11.0;   // anterior pelvic tilt (deg), constant
+constexpr double kPelvisTilt = 10.0;   // anterior pelvic tilt (deg), constant
 constexpr double kPelvisYaw = 4.0;     // +-deg, left hip forward at left strike
 constexpr double kTrunkLean = 3.0;     // forward lean of the thorax (deg)
 constexpr double kTrunkCounter = 0.6;  // thorax yaw = -0.6 * pelvis yaw
@@ -443,8 +443,10 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k,
 
 // Opposite heel strike, toe-off and the end of the lift-off blend.
 constexpr double kOppositeStrike = 0.50;
-constexpr double kToeOff = 0.605;
-constexpr double kRelease = 0.65;
+constexpr double kToeOff = 0.595;
+constexpr double kRelease = 0.64;
+// Fraction of the lift-off blend during which the toe only rises.
+constexpr double kLiftLead = 0.0;
 // From here to the opposite heel strike the anchor leg's knee and ankle are
 // corrected so that the leading heel touches the ground at exactly
 // kOppositeStrike and at rest: the body's height and velocity then carry on
@@ -755,9 +757,9 @@ class WalkModel {
     const float span = static_cast<float>(kOppositeStrike - kPullStart);
     Landing& l = landing_[static_cast<int>(side)];
     l.rate = span * Vec2(v_heel.y - v_toe.y, v_heel.z - v_toe.z);
-    // Height: the leading heel's. Along: half the rate, so the body's speed
-    // changes steadily over the blend (the offset is then u^2 / 2 * rate).
-    l.offset = Vec2(heel.second - own, 0.5f * l.rate.y);
+    // Height: the leading heel's. Along: none, so the trailing foot stays
+    // where the prescribed curves put it and lifts off without scraping.
+    l.offset = Vec2(heel.second - own, 0.0f);
   }
 
   static Vec3 sole_point(const LegChain& c, const ContactPoint& p) {
@@ -819,11 +821,16 @@ class Walk {
         Vec3 goal = planted;
         if (t > kToeOff) {
           // Lift-off: from the planted toe to the prescribed one, starting
-          // with no speed; never below the ground.
+          // with no speed. The toe rises first and moves along only after
+          // kLiftLead of the blend (the prescribed toe is ~1 cm ahead of the
+          // planted one here, so it would scrape); never below the ground.
           const Vec3 free = model_.chain(side, tau, a).toe;
-          const double b = smooth01((t - kToeOff) / (kRelease - kToeOff));
-          goal = planted + static_cast<float>(b) * (free - planted);
-          goal.y = std::max(goal.y, planted.y);
+          const double u = (t - kToeOff) / (kRelease - kToeOff);
+          const float up = static_cast<float>(smooth01(u));
+          const float along =
+              static_cast<float>(smooth01((u - kLiftLead) / (1.0 - kLiftLead)));
+          goal = planted + along * (free - planted);
+          goal.y = std::max(planted.y, planted.y + up * (free.y - planted.y));
         }
         out[s] = model_.reach_toe(side, tau, a, goal);
       } else {

@@ -173,7 +173,11 @@ void Controller::update_target(Vec2 velocity, float heading) {
   const float s_exact = cad > 0.0f && v0_ > 0.0f ? speed / (cad * v0_) : q.params.stride;
   const float turn_exact = turn_rate * c.duration() / std::max(cad, 1e-3f);
   float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f};  // turn, stride, facing
-  if (m.sample < box.grid_count()) {
+  // Only samples that hold the whole grid have grid neighbours; a loaded box
+  // may claim more, or more than int, points (fuzz finding, regression_test).
+  const double grid =
+      1.0 * box.turn.count * box.stride.count * box.facing.count * box.cadence.count;
+  if (m.sample < grid && grid <= static_cast<double>(samples.size())) {
     int idx = m.sample;
     const int ic = idx % box.cadence.count;
     idx /= box.cadence.count;

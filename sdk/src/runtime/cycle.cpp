@@ -37,9 +37,9 @@ Status Cycle::validate() const {
   for (const auto& p : phases)
     if (p.size() != static_cast<size_t>(frame_count))
       return {StatusCode::kInvalidArgument, "cycle needs N phases per foot"};
-  for (const RootFrame& r : root)
-    if (!std::isfinite(r.x) || !std::isfinite(r.z) || !std::isfinite(r.yaw))
-      return {StatusCode::kInvalidArgument, "cycle root trajectory is not finite"};
+  for (const RootFrame& r : root)  // bounded: a huge finite root overflowed IK (fuzz finding)
+    if (!(std::abs(r.x) <= 1e4f) || !(std::abs(r.z) <= 1e4f) || !std::isfinite(r.yaw))
+      return {StatusCode::kInvalidArgument, "cycle root trajectory is not finite or beyond 10 km"};
   return Status::Ok();
 }
 

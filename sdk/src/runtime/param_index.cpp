@@ -46,11 +46,12 @@ namespace gait {
 // outputs; holding the class directly lets find() pass its own
 // fixed-capacity result set that lives on the stack.
 //
-// Leaf size, measured with tests/bench/param_index_bench.cpp (instructions
-// per find() under callgrind, since timings on the shared 2-core machine
-// were noisy): leaves of 10/16/32/64 points took 15.3k/15.1k/16.8k/22.0k
-// instructions for controller-like queries and 214k/198k/187k/191k for
-// arbitrary ones; 16 is the best for the usual case and near the best for
+// Leaf size, measured on the benchmark's data and queries
+// (tests/bench/param_index_bench.cpp), as instructions per find() under
+// callgrind over the 4096 queries, since timings on the shared 2-core
+// machine were noisy: leaves of 10/16/32/64 points took 14.0k/14.0k/15.5k/
+// 19.8k instructions for controller-like queries and 207k/186k/171k/177k for
+// arbitrary ones. 16 is the best for the usual case and near the best for
 // the worst.
 constexpr int kLeafMaxSize = 16;
 
