@@ -29,3 +29,12 @@ endif()
 if(GAIT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# README command one's main job, end to end (issue 7).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME demo.end_to_end
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/demo/check_demo.py
+                   $<TARGET_FILE:gait_cli> ${PROJECT_BINARY_DIR}/test_tmp/demo_out)
+  set_tests_properties(demo.end_to_end PROPERTIES LABELS demo TIMEOUT 600)
+endif()

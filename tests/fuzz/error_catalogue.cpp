@@ -154,8 +154,9 @@ Section bvh_section() {
     return status_of(parse_bvh(text, kBvhSource, o));
   };
   auto line = [&](int n, const std::string& text, const char* test) {
-    s.rows.push_back({"line " + std::to_string(n) + " → `" + text + "`",
-                      parse(bvh_with_line(n, text)), test});
+    const std::string shown = text.empty() ? "an empty line" : "`" + text + "`";
+    s.rows.push_back({"line " + std::to_string(n) + " → " + shown, parse(bvh_with_line(n, text)),
+                      test});
   };
   auto cut = [&](int n, const char* what, const char* test) {
     s.rows.push_back({std::string(what) + " (file cut after line " + std::to_string(n) + ")",
@@ -774,20 +775,22 @@ Section controller_section(const Bytes& frozen) {
     std::cerr << "error_catalogue: " << index.status().to_string() << "\n";
     std::exit(1);
   }
-  s.rows.push_back({"`create(nullptr)`", status_of(Controller::create(nullptr)), "—"});
+  const char* kCreateTest = "Controller.CreateRejectsNullIndexAndBadSettings";
+  const char* kInputTest = "Controller.RefusesNonFiniteAndNegativeInputWithoutChangingState";
+  s.rows.push_back({"`create(nullptr)`", status_of(Controller::create(nullptr)), kCreateTest});
   ControllerSettings bad;
   bad.max_substep = 0.0f;
   s.rows.push_back({"`create()` with `max_substep = 0`", status_of(Controller::create(*index, bad)),
-                    "—"});
+                    kCreateTest});
   bad = {};
   bad.max_speed = -1.0f;
   s.rows.push_back({"`create()` with `max_speed = -1`", status_of(Controller::create(*index, bad)),
-                    "—"});
+                    kCreateTest});
   auto c = Controller::create(*index);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   auto tick = [&](const char* what, float dt, Vec2 v, float h) {
-    s.rows.push_back({what, (*c)->tick(dt, v, h), "—"});
+    s.rows.push_back({what, (*c)->tick(dt, v, h), kInputTest});
   };
   tick("`tick(NaN, (0, 1), 0)`", nan, Vec2(0, 1), 0);
   tick("`tick(+inf, (0, 1), 0)`", inf, Vec2(0, 1), 0);
@@ -795,8 +798,9 @@ Section controller_section(const Bytes& frozen) {
   tick("`tick(0.1, (NaN, 1), 0)`", 0.1f, Vec2(nan, 1), 0);
   tick("`tick(0.1, (0, -inf), 0)`", 0.1f, Vec2(0, -inf), 0);
   tick("`tick(0.1, (0, 1), NaN)`", 0.1f, Vec2(0, 1), nan);
-  s.rows.push_back({"`teleport((NaN, 0), 0)`", (*c)->teleport(Vec2(nan, 0), 0), "—"});
-  s.rows.push_back({"`teleport((0, 0), +inf)`", (*c)->teleport(Vec2(0, 0), inf), "—"});
+  s.rows.push_back({"`teleport((NaN, 0), 0)`", (*c)->teleport(Vec2(nan, 0), 0), kInputTest});
+  s.rows.push_back({"`teleport((0, 0), +inf)`", (*c)->teleport(Vec2(0, 0), inf),
+                    "Controller.WalksAPathAfterAnySequenceOfBadInputs"});
   return s;
 }
 
