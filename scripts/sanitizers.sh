@@ -6,8 +6,8 @@
 #                                docs/errors.md check)
 #   scripts/sanitizers.sh tsan   ThreadSanitizer build, the multi-threaded
 #                                tests: names matching $TSAN_TESTS (threads,
-#                                concurrency, the bake) and tests labelled
-#                                "threads"
+#                                concurrency, the bake; see below) and tests
+#                                labelled "threads"
 #   scripts/sanitizers.sh        both, asan first
 #
 # Builds: $GAIT_ASAN_BUILD_DIR (default build/sanitize-asan) and
@@ -28,7 +28,10 @@ TSAN_BUILD=${GAIT_TSAN_BUILD_DIR:-$ROOT/build/sanitize-tsan}
 CC_BIN=${GAIT_SAN_CC:-gcc}
 CXX_BIN=${GAIT_SAN_CXX:-g++}
 JOBS=${GAIT_SAN_JOBS:-2}
-TSAN_TESTS=${TSAN_TESTS:-'Thread|Concurrent|Parallel|Bake'}
+# The multi-threaded tests: names with thread/concurrent/parallel/bake, the
+# C API's threads test, the bake determinism test (threads vs one thread),
+# and the Controller tests, each of which bakes on every core.
+TSAN_TESTS=${TSAN_TESTS:-'[Tt]hread|Concurrent|Parallel|[Bb]ake|Deterministic|^Controller\.'}
 
 what=${1:-all}
 case $what in asan|tsan|all) ;; *) echo "usage: $0 [asan|tsan|all]" >&2; exit 2 ;; esac

@@ -445,8 +445,12 @@ std::vector<ContactPoint> sole_points(const Skeleton& skeleton, float k,
 constexpr double kOppositeStrike = 0.50;
 constexpr double kToeOff = 0.595;
 constexpr double kRelease = 0.64;
-// Fraction of the lift-off blend during which the toe only rises.
-constexpr double kLiftLead = 0.0;
+// Lift-off: the toe joint rises by up to this much (m, for a 1.75 m human)
+// above the blend from the planted toe to the prescribed one, so that it
+// leaves the ground before it moves along it.
+constexpr double kLiftBump = 0.006;
+// The knee never straightens past this (deg) when it is solved.
+constexpr double kMinKnee = 0.5;
 // From here to the opposite heel strike the anchor leg's knee and ankle are
 // corrected so that the leading heel touches the ground at exactly
 // kOppositeStrike and at rest: the body's height and velocity then carry on
@@ -496,20 +500,23 @@ struct LegChain {
 class WalkModel {
  public:
   WalkModel(float k, float stride_scale)
-      : skeleton_(make_skeleton(k)), stride_scale_(stride_scale) {
+      : skeleton_(make_skeleton(k)), scale_(k), stride_scale_(stride_scale) {
     for (int s = 0; s < kSideCount; ++s) {
       sole_[s] = sole_points(skeleton_, k, static_cast<Side>(s));
     }
     // The foot's pitch and its rate (deg per unit phase) at heel strike;
-    // the rate is limited so the loading response stays monotone.
+    // the rate is limited so the loading response stays monotone (toward
+    // level from either side: a very short stride lands the foot flat).
     strike_pitch_ = free_pitch(0.0);
     const double e = 1e-5;
+    const double monotone = -3.0 * strike_pitch_ / kFootFlat;
     strike_rate_ = std::clamp((free_pitch(e) - free_pitch(-e)) / (2.0 * e),
-                              -3.0 * strike_pitch_ / kFootFlat, 0.0);
+                              std::min(monotone, 0.0), std::max(monotone, 0.0));
     for (int s = 0; s < kSideCount; ++s) plan_landing(static_cast<Side>(s));
   }
 
   const Skeleton& skeleton() const { return skeleton_; }
+  float scale() const { return scale_; }  // lengths / those of a 1.75 m human
 
   static double pelvis_yaw(double tau) {
     return -kPelvisYaw * std::cos(kTwoPi * tau);
@@ -649,8 +656,10 @@ class WalkModel {
 
   // The leg with the knee and ankle (deg) changed from `a` so that its toe
   // joint is at `toe` (relative to the hips) in the sagittal plane (Y and
-  // Z): Newton's method, numerical Jacobian. The thigh keeps its prescribed
-  // angle.
+  // Z); the thigh keeps its prescribed angle. Damped least squares
+  // (Levenberg-Marquardt, numerical Jacobian), the knee kept from
+  // over-extending: a goal out of reach (extreme stride_scale) gives the
+  // closest pose instead of a broken leg.
   LegChain reach_toe(Side side, double tau, const LegAngles& a,
                      const Vec3& toe) const {
     auto at = [&](double da, double dk) {
@@ -661,22 +670,42 @@ class WalkModel {
     };
     auto miss = [&](double da, double dk) {
       const Vec3 d = at(da, dk).toe - toe;
-      return Vec2(d.y, d.z);
+      return std::array<double, 2>{d.y, d.z};
     };
-    double da = 0.0, dk = 0.0;
-    for (int it = 0; it < 30; ++it) {
-      const Vec2 e = miss(da, dk);
-      if (glm::length(e) < 1e-7f) break;
+    auto norm2 = [](const std::array<double, 2>& e) {
+      return e[0] * e[0] + e[1] * e[1];
+    };
+    const double knee_min = kMinKnee - a.knee;  // lowest dk
+    double da = 0.0, dk = 0.0, mu = 1e-6;
+    std::array<double, 2> e = miss(da, dk);
+    for (int it = 0; it < 60 && norm2(e) > 1e-14; ++it) {
       const double h = 0.05;
-      const Vec2 ja = (miss(da + h, dk) - miss(da - h, dk)) / float(2.0 * h);
-      const Vec2 jk = (miss(da, dk + h) - miss(da, dk - h)) / float(2.0 * h);
-      const double det = double(ja.x) * jk.y - double(jk.x) * ja.y;
-      if (std::abs(det) < 1e-14) break;
-      // Solve [ja jk] (sa, sk) = e.
-      const double sa = (double(e.x) * jk.y - double(jk.x) * e.y) / det;
-      const double sk = (double(ja.x) * e.y - double(e.x) * ja.y) / det;
-      da = std::clamp(da - sa, -60.0, 60.0);
-      dk = std::clamp(dk - sk, -60.0, 60.0);
+      const auto ap = miss(da + h, dk), am = miss(da - h, dk);
+      const auto kp = miss(da, dk + h), km = miss(da, dk - h);
+      const double ja[2] = {(ap[0] - am[0]) / (2 * h), (ap[1] - am[1]) / (2 * h)};
+      const double jk[2] = {(kp[0] - km[0]) / (2 * h), (kp[1] - km[1]) / (2 * h)};
+      // (J^T J + lambda I) s = J^T e
+      const double aa = ja[0] * ja[0] + ja[1] * ja[1];
+      const double ak = ja[0] * jk[0] + ja[1] * jk[1];
+      const double kk = jk[0] * jk[0] + jk[1] * jk[1];
+      const double ga = ja[0] * e[0] + ja[1] * e[1];
+      const double gk = jk[0] * e[0] + jk[1] * e[1];
+      const double lambda = mu * (aa + kk);
+      const double m00 = aa + lambda, m11 = kk + lambda;
+      const double det = m00 * m11 - ak * ak;
+      if (!(det > 0.0)) break;
+      const double sa = (ga * m11 - gk * ak) / det;
+      const double sk = (gk * m00 - ga * ak) / det;
+      const double na = std::clamp(da - sa, -60.0, 60.0);
+      const double nk = std::clamp(dk - sk, knee_min, 60.0);
+      const auto ne = miss(na, nk);
+      if (norm2(ne) < norm2(e)) {
+        da = na, dk = nk, e = ne;
+        mu = std::max(mu * 0.1, 1e-9);
+      } else {
+        mu *= 10.0;
+        if (mu > 1e6) break;
+      }
     }
     return at(da, dk);
   }
@@ -768,6 +797,7 @@ class WalkModel {
   }
 
   Skeleton skeleton_;
+  float scale_;
   float stride_scale_;
   double strike_pitch_ = 0.0, strike_rate_ = 0.0;
   std::vector<ContactPoint> sole_[kSideCount];
@@ -821,16 +851,17 @@ class Walk {
         Vec3 goal = planted;
         if (t > kToeOff) {
           // Lift-off: from the planted toe to the prescribed one, starting
-          // with no speed. The toe rises first and moves along only after
-          // kLiftLead of the blend (the prescribed toe is ~1 cm ahead of the
-          // planted one here, so it would scrape); never below the ground.
+          // and ending with no speed, raised by a bump so that the toe
+          // leaves the ground before it moves along it (the prescribed toe
+          // is up to ~1 cm ahead of or behind the planted one here);
+          // never below the ground.
           const Vec3 free = model_.chain(side, tau, a).toe;
           const double u = (t - kToeOff) / (kRelease - kToeOff);
-          const float up = static_cast<float>(smooth01(u));
-          const float along =
-              static_cast<float>(smooth01((u - kLiftLead) / (1.0 - kLiftLead)));
-          goal = planted + along * (free - planted);
-          goal.y = std::max(planted.y, planted.y + up * (free.y - planted.y));
+          const float b = static_cast<float>(smooth01(u));
+          const float bump = static_cast<float>(
+              16.0 * u * u * (1.0 - u) * (1.0 - u) * kLiftBump * model_.scale());
+          goal = planted + b * (free - planted);
+          goal.y = std::max(planted.y, goal.y + bump);
         }
         out[s] = model_.reach_toe(side, tau, a, goal);
       } else {
@@ -843,7 +874,7 @@ class Walk {
   // Hips translation at every substep: horizontally, minus the motion
   // (relative to the hips) of the anchor foot's lowest sole point, so that
   // it rolls on the ground without slipping; vertically, that point on
-  // y = 0.
+  // y = 0 (or the swinging foot's, if lower).
   void solve_root() {
     hips_.resize(substeps_ + 1);
     Vec2 xz(0.0f);
@@ -854,7 +885,15 @@ class Walk {
       const LegChain c0 = model_.anchor(side, t0);
       const LegChain c1 = model_.anchor(side, t1);
       const auto low = model_.lowest(side, c0);
-      hips_[m] = Vec3(xz.x, -low.second, xz.y);
+      // A swinging foot that would dip below the anchor (only with extreme
+      // stride_scale: the hip's range shrinks, the knee's does not) lifts
+      // the body instead of going through the ground.
+      float ground = low.second;
+      const Side swing = other_side(side);
+      if (leg_phase(swing, t0) >= kRelease)
+        ground = std::min(ground,
+                          model_.lowest(swing, model_.prescribed(swing, t0)).second);
+      hips_[m] = Vec3(xz.x, -ground, xz.y);
       const Vec3 d = model_.sole_point(side, c1, low.first) -
                      model_.sole_point(side, c0, low.first);
       xz -= Vec2(d.x, d.z);
