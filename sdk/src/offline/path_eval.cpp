@@ -1,8 +1,6 @@
 #include "gait/offline/path_eval.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -231,7 +229,6 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       for (int x = 0; x < 3; ++x)
         for (int y = 0; y < 3; ++y) sep = std::min(sep, capsule_separation(caps[0][x], caps[1][y]));
       if (sep < 0.0f) ++m.leg_collision_ticks;
-      if (sep < 0.0f && std::getenv("GAIT_DEBUG_COLLISION")) std::fprintf(stderr, "collision t=%.2f sep=%.4f state=%d p=(%.2f %.2f %.2f %.2f) q=%.2f phases %d %d\n", t, sep, (int)ctl.state(), ctl.params().turn, ctl.params().stride, ctl.params().facing, ctl.params().cadence, ctl.quality(), (int)ctl.foot(Side::kLeft).phase, (int)ctl.foot(Side::kRight).phase);
     }
     // Pops: per-tick change of each joint's angular velocity.
     if (tick > 0) {
