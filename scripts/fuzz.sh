@@ -122,8 +122,10 @@ run_one() {
   if grep -qE 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)|runtime error:|FUZZ ORACLE FAILED|SUMMARY: ' "$logs"/*.log; then
     [[ $rc -eq 0 ]] && rc=1
   fi
-  local execs
-  execs=$(grep -ho 'stat::number_of_executed_units: *[0-9]*' "$logs"/*.log |
+  # The worker's log (the driver's repeats it); without -jobs, the driver's.
+  local execs stats=("$logs"/fuzz-*.log)
+  [[ -f ${stats[0]} ]] || stats=("$logs/driver.log")
+  execs=$(grep -ho 'stat::number_of_executed_units: *[0-9]*' "${stats[@]}" |
           awk '{s += $2} END {print s + 0}')
   local line
   line=$(printf '%-22s %10s runs  %6ss  %s' "$h" "$execs" "$((SECONDS - start))" \

@@ -26,17 +26,6 @@ inline std::vector<ClipCase> walking_clips() {
           {"cesium_man", "gltf/CesiumMan.glb"}};
 }
 
-// The clips whose stance ankle stays planted, which the per-phase foot lock
-// needs. The built-in walker rolls its ankle forward through most of stance
-// (a rocker foot), so its locked ankle is out of the animation's reach; it is
-// left out of the quality and path-following suites until the walker plants
-// its ankle (issue 3/4 notes).
-inline std::vector<ClipCase> planted_clips() {
-  std::vector<ClipCase> all = walking_clips();
-  all.erase(all.begin());
-  return all;
-}
-
 inline std::string clip_case_name(const testing::TestParamInfo<ClipCase>& info) {
   return info.param.name;
 }

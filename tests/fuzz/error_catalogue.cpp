@@ -707,8 +707,8 @@ Section findings_section(const Bytes& frozen) {
       "Inputs the fuzz harnesses found that crashed, tripped a sanitizer or made the "
       "Controller put NaN in its outputs, rebuilt on the frozen asset (base and \"resealed\" "
       "as above; frame and joint numbers are the frozen file's). Before the fixes each of "
-      "these loaded and then failed at run time as the row says; now the loader refuses the "
-      "first five, and the Controller copes with the last three.";
+      "these was accepted and then failed at run time as the row says; now the loader or "
+      "`Controller::create()` refuses it, or (\"accepted\") the Controller copes with it.";
   const Layout l(frozen);
   auto local = [&](int frame, int joint) { return l.locals + 40 * (frame * l.joints + joint); };
   auto row = [&](const std::string& what, const char* test,
@@ -738,6 +738,12 @@ Section findings_section(const Bytes& frozen) {
         for (int k = 7; k < 10; ++k) put_f32(b, local(3, 1) + 4 * k, 1e20f);
         put_f32(b, local(3, 2) + 28, 1e20f);
       });
+  row("frame 3 left_upper scale.x = 0, left_foot scale.x = 1.0e38 (model scale 0 x 1e38 = 0); "
+      "was: NaN IK residual",
+      "FuzzRegressionAsset.ZeroScaleAboveAHugeOne", [&](Bytes& b) {
+        put_f32(b, local(3, 1) + 28, 0.0f);
+        put_f32(b, local(3, 3) + 28, 1.0169113e38f);
+      });
   row("root frame 4 z = 7.6e31; was: NaN IK residual", "FuzzRegressionAsset.RootTrajectoryFarAway",
       [&](Bytes& b) { put_f32(b, l.root + 12 * 4 + 4, 7.5556e31f); });
   row("box cadence count 100 (3 x 2 x 1 x 100 = 600 grid points over 7 samples); was: "
@@ -753,6 +759,25 @@ Section findings_section(const Bytes& frozen) {
       "FuzzRegressionAsset.BoxWhoseGridCountWrapsToZeroIn64Bits", [&](Bytes& b) {
         for (int a = 0; a < 4; ++a) put_u32(b, l.box + 12 * a + 8, 65536);
       });
+  row("fps = 1.5e20; was: the first tick never returned (libFuzzer timeout in "
+      "`advance_path()`)",
+      "FuzzRegressionAsset.AbsurdFrameRate", [&](Bytes& b) { put_f32(b, l.fps, 1.4979e20f); });
+  {
+    auto asset = read_motion_asset(frozen, kAssetSource);
+    auto index = ParamIndex::build(*asset);
+    const char* test = "FuzzRegressionController.TimingSettingsThatMakeATickUnboundedAreRefused";
+    ControllerSettings t;
+    t.max_substep = 1e30f;
+    t.max_tick = 1e30f;
+    s.rows.push_back({"`Controller::create()` with `max_substep = max_tick = 1e30`; was: "
+                      "`tick(1e30, ...)` never returned",
+                      status_of(Controller::create(*index, t)), test});
+    t = {};
+    t.max_substep = 1e-30f;
+    s.rows.push_back({"`Controller::create()` with `max_substep = 1e-30`; was: the substep count "
+                      "overflowed its float-to-int conversion",
+                      status_of(Controller::create(*index, t)), test});
+  }
   return s;
 }
 

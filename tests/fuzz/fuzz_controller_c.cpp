@@ -3,7 +3,7 @@
 // _reset() and _teleport() in any order, with NaN, infinities, huge,
 // negative and ordinary values (encoding: fuzz_input.h; the same sequences
 // as the C++ harness fuzz_controller_cpp.cpp), on controllers created from
-// fuzzed descs.
+// fuzzed descs (start pose, and max_substep / max_tick: setup bits 6, 7).
 //
 // Oracle, after every call:
 // - a tick or teleport with a non-finite argument (or dt < 0) returns
@@ -161,6 +161,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     desc.start_position.z = in.f32();
     desc.start_heading = in.f32();
   }
+  bool timing_ok = true;
+  if (setup_byte & 128) {
+    // Fuzzed timing settings: create refuses what it cannot bound (0 means
+    // the default); whatever it accepts must tick in bounded time.
+    desc.max_substep = in.f32();
+    desc.max_tick = in.f32();
+    timing_ok = finite(desc.max_substep) && finite(desc.max_tick) && desc.max_substep >= 0.0f &&
+                desc.max_tick >= 0.0f;
+  }
   gait_controller* c = nullptr;
   {
     ErrorBuffer e(0);
@@ -168,10 +177,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     e.check(r, "create");
     const bool start_ok = finite(desc.start_position.x) && finite(desc.start_position.z) &&
                           finite(desc.start_heading);
-    if (!start_ok) {
+    if (!start_ok || !timing_ok) {
       require(r == GAIT_RESULT_INVALID_ARGUMENT && c == nullptr,
-              "create with a non-finite start pose not refused");
+              "create with a non-finite start pose or timing not refused");
       return 0;
+    }
+    if (setup_byte & 128) {
+      if (r != GAIT_RESULT_OK) {  // out of the documented bounds
+        require(r == GAIT_RESULT_INVALID_ARGUMENT && c == nullptr, "create: wrong refusal", e.text);
+        return 0;
+      }
     }
     require(r == GAIT_RESULT_OK && c != nullptr, "create failed", e.text);
   }
@@ -225,8 +240,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           finite(t.heading)) {
         require(r == GAIT_RESULT_OK, "tick with valid input failed", e.text);
         const Observed o = observe(c, h, "tick");
-        require(o.state.last_tick_clamped == (t.dt > setup.max_tick ? 1 : 0),
-                "last_tick_clamped wrong");
+        const float max_tick = desc.max_tick > 0.0f ? desc.max_tick : 0.5f;
+        require(o.state.last_tick_clamped == (t.dt > max_tick ? 1 : 0), "last_tick_clamped wrong");
       } else {
         require(r == GAIT_RESULT_INVALID_ARGUMENT, "tick with invalid input not refused");
         require(observe(c, h, "refused tick") == before, "refused tick changed the state");

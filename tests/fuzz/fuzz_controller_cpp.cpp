@@ -87,6 +87,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!c.teleport(gait::Vec2(x, z), heading).ok()) return 0;
     gait::fuzz::check_controller(c, "start teleport");
   }
+  if (setup & 128) {  // the C harness's timing settings: same layout, unused here
+    in.f32();
+    in.f32();
+  }
 
   for (int op_count = 0; op_count < gait::fuzz::kMaxOps && !in.empty(); ++op_count) {
     const int op = in.byte() % 4;

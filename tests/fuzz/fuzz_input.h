@@ -8,7 +8,9 @@
 // 1.5 m/s (else none), bits 3-4 max_substep 1/60 (the default), 1/30, 0.1 or
 // 0.25 s, bit 5 max_tick 0.1 s (else the default 0.5 s), bit 6: a start
 // pose (x, z, heading: three floats) follows (the C API's desc start
-// position; the C++ harness teleports there). The coarser substeps are
+// position; the C++ harness teleports there), bit 7: max_substep and
+// max_tick (two floats) follow, replacing bits 3-5 (C harness only; the C++
+// harness reads and ignores them). The coarser substeps are
 // valid settings too, and keep long ticks cheap to fuzz.
 // Ops:
 //   op byte % 4: 0, 1 tick(dt, vx, vz, heading) (1 = gait_controller_tick_batch

@@ -35,15 +35,11 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     const FollowMeasures b0 = run(*index, spec, ControllerMode::kBaselineB0);
     const FollowMeasures b1 = run(*index, spec, ControllerMode::kBaselineB1);
     ++scenarios;
-    // CesiumMan's derived root runs backwards for part of its cycle, so its
-    // last step cannot always be fitted onto the target: measured <= 0.37 m.
-    // The strafe (90 degrees off the path) lands within 0.17 m on CMU 02_01.
-    // Both are open items of issue 4, kept visible here at what they measure.
+    // Every scenario arrives, the strafe too (the controller gives up facing
+    // for velocity where the quality space has no sideways walk).
+    EXPECT_TRUE(g.arrived);
+    EXPECT_LE(g.final_error_m, 0.15f);
     const bool cesium = GetParam().name == "cesium_man";
-    const bool strafe = spec.name == "strafe_fixed_facing";
-    const float arrive = cesium ? 0.4f : strafe ? 0.2f : 0.15f;
-    EXPECT_LE(g.final_error_m, arrive);
-    if (!cesium && !strafe) EXPECT_TRUE(g.arrived);
     // CesiumMan's short stances leave soft-IK drift of up to 7.1 mm.
     EXPECT_LE(g.planted_drift_mm, cesium ? 8.0f : 2.0f);
     EXPECT_EQ(g.nan_count, 0);
@@ -55,18 +51,18 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     EXPECT_LT(g.foot_skate_cm_s, b1.foot_skate_cm_s);
     EXPECT_LT(g.ik_failure_fraction, 0.02f);
     EXPECT_LT(g.ground_penetration_m, 0.01f);
+    // No leg collision in any tick (keep_legs_apart covers the parameter
+    // transitions the quality space did not sample).
+    EXPECT_EQ(g.leg_collision_ticks, 0);
     skate_10x += 10.0f * g.foot_skate_cm_s <= b0.foot_skate_cm_s;
     collision_ticks += g.leg_collision_ticks;
     ticks += g.ticks;
   }
-  // Known shortfalls, tracked in issue 4's note rather than hidden: the
-  // soft-weighted skate is not 10x below B0 (the swing foot's approach near
-  // the ground dominates it for every method), and parameter transitions
-  // through the invalid region can touch the leg capsules for a few ticks.
-  // These bounds are what the suite measures today; tighten them as it improves.
+  // Known shortfall, tracked in issue 4's note rather than hidden: the
+  // soft-weighted skate is not 10x below B0 (the swing foot's pass near the
+  // ground, the same animation for every method, dominates it).
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);
-  EXPECT_LE(collision_ticks, ticks / 100) << collision_ticks << " of " << ticks << " ticks";
   std::printf("%s: %d scenarios, skate 10x below B0 in %d, %d collision ticks of %d\n",
               GetParam().name.c_str(), scenarios, skate_10x, collision_ticks, ticks);
 }
@@ -105,7 +101,7 @@ TEST_P(PathFollowing, IsDeterministic) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Clips, PathFollowing, testing::ValuesIn(test::planted_clips()),
+INSTANTIATE_TEST_SUITE_P(Clips, PathFollowing, testing::ValuesIn(test::walking_clips()),
                          test::clip_case_name);
 
 }  // namespace

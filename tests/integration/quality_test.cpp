@@ -44,18 +44,29 @@ TEST_P(Quality, TwoAndAHalfTimesTheStrideIsOutOfReach) {
 
 TEST_P(Quality, SidewaysFacingWhileTurningCollides) {
   // Facing 90 degrees off the path while it turns crosses the legs: most of
-  // these are discarded, and the collision test is what catches some.
-  int collisions = 0, invalid = 0;
+  // these are discarded. IK is judged before collision, and on the built-in
+  // walker and CesiumMan the feet run out of reach first; with the IK
+  // thresholds lifted, the capsules catch the crossing on every clip.
+  Result<CycleAnalysis> a = test::analyze_case(GetParam());
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  QualitySettings no_ik;
+  no_ik.max_ik_error = 1e9f;
+  no_ik.max_planted_drift = 1e9f;
+  Result<std::shared_ptr<const MotionAsset>> lifted = MotionAsset::prepare(a->cycle, no_ik);
+  ASSERT_TRUE(lifted.ok()) << lifted.status().to_string();
+  int collisions = 0, invalid = 0, lifted_collisions = 0;
   for (float turn : {-kPi, -kPi / 2, kPi / 2, kPi})
     for (float facing : {-kPi / 2, kPi / 2}) {
-      const QualitySample q = evaluate_quality(*asset_, DeformParams{turn, 0.6f, facing, 1.0f});
+      const DeformParams p{turn, 0.6f, facing, 1.0f};
+      const QualitySample q = evaluate_quality(*asset_, p);
       invalid += !q.valid();
       collisions += q.reason == DiscardReason::kCollision;
+      lifted_collisions += evaluate_quality(**lifted, p).reason == DiscardReason::kCollision;
     }
   EXPECT_GE(invalid, 6);
-  // CesiumMan's short legs run out of reach first (IK is judged before
-  // collision); on the CMU walks the capsules are what discards some.
-  if (GetParam().name != "cesium_man") EXPECT_GT(collisions, 0);
+  EXPECT_GE(lifted_collisions, 3);  // of 8; measured 3 on CesiumMan, more on the others
+  // On the CMU walks the capsules are what discards some even with IK on.
+  if (GetParam().name.starts_with("cmu")) EXPECT_GT(collisions, 0);
 }
 
 TEST_P(Quality, InjectedKneeFlipIsCaughtByContinuity) {
@@ -117,7 +128,7 @@ TEST_P(Quality, OutcomeFollowsTheParameters) {
   EXPECT_NEAR(std::abs(side.speed_across), v0, 0.1f * v0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Clips, Quality, testing::ValuesIn(test::planted_clips()),
+INSTANTIATE_TEST_SUITE_P(Clips, Quality, testing::ValuesIn(test::walking_clips()),
                          test::clip_case_name);
 
 }  // namespace

@@ -9,7 +9,11 @@
 #include <vector>
 
 #include "gait/core/fk.h"
+#include "gait/offline/cycle_analysis.h"
+#include "gait/offline/import.h"
 #include "gait/offline/leg_map_detect.h"
+#include "gait/runtime/motion_asset.h"
+#include "gait/runtime/quality.h"
 
 namespace gait {
 namespace {
@@ -17,6 +21,9 @@ namespace {
 constexpr float kRadToDeg = 180.0f / kPi;
 // A sole vertex this close to y = 0 (m) counts as touching the ground.
 constexpr float kContactHeight = 0.005f;
+// A part of the sole (heel, toes) this close to y = 0 (m) is on the ground:
+// the vertices of a planted sole are at 0 to within 0.1 mm.
+constexpr float kOnGround = 0.001f;
 
 float deg(float rad) { return rad * kRadToDeg; }
 
@@ -50,6 +57,9 @@ struct Measured {
   std::vector<std::vector<Transform>> world;
   std::vector<float> lowest[2];
   std::vector<bool> flat[2];
+  // Lowest vertex of the heel (foot vertices behind the ankle) and of the
+  // toes (vertices bound to the toe bone).
+  std::vector<float> heel_low[2], toe_low[2];
   std::vector<float> hip[2], knee[2], ankle[2], shoulder[2];
 
   explicit Measured(const WalkerOptions& o = {}) : c(make_builtin_walker(o)) {
@@ -70,7 +80,7 @@ struct Measured {
       local_to_model_unchecked(s.parents, local, w);
       for (int k = 0; k < 2; ++k) {
         float low = std::numeric_limits<float>::max();
-        float heel = low, front = low;
+        float heel = low, front = low, toes = low;
         for (size_t v = 0; v < m.positions.size(); ++v) {
           const int j = m.joints[v][0];
           if (j != side[k].foot && j != side[k].toe) continue;
@@ -78,6 +88,7 @@ struct Measured {
               Vec3(m.inverse_bind[j] * Vec4(m.positions[v], 1.0f));
           const float y = transform_point(w[j], bone_local).y;
           low = std::min(low, y);
+          if (j == side[k].toe) toes = std::min(toes, y);
           // Behind or ahead of the ankle, in the rest pose.
           if (m.positions[v].z < rest_model[side[k].foot].translation.z)
             heel = std::min(heel, y);
@@ -86,6 +97,8 @@ struct Measured {
         }
         lowest[k].push_back(low);
         flat[k].push_back(heel < kContactHeight && front < kContactHeight);
+        heel_low[k].push_back(heel);
+        toe_low[k].push_back(toes);
         hip[k].push_back(hip_flexion(local[side[k].up].rotation));
         knee[k].push_back(knee_flexion(local[side[k].leg].rotation));
         ankle[k].push_back(ankle_dorsiflexion(local[side[k].foot].rotation));
@@ -186,6 +199,81 @@ float correlation(const std::vector<float>& a, const std::vector<float>& b) {
     sbb += (b[i] - mb) * (b[i] - mb);
   }
   return static_cast<float>(sab / std::sqrt(saa * sbb));
+}
+
+// One cycle's displacement of the body along the ground, measured on the
+// same cycle sampled 10x denser (370 frames), where the quadratic
+// extrapolation of the hips is exact to ~0.01 mm: a position in the next
+// cycle is this much further on.
+Vec3 cycle_shift(const WalkerOptions& options) {
+  WalkerOptions o = options;
+  o.frames = 370;
+  o.fps = 300.0f;
+  const Measured dense(o);
+  Vec3 d = dense.hips_after_cycle() - dense.hips(0);
+  d.y = 0.0f;
+  return d;
+}
+
+// World position of `joint` at frame i of the endless walk (i may be past
+// the cycle's frames: the next cycle, `shift` further on).
+Vec3 joint_at(const Measured& w, int joint, int i, const Vec3& shift) {
+  const int cycle = i >= 0 ? i / w.n : -((-i + w.n - 1) / w.n);
+  return w.world[i - cycle * w.n][joint].translation +
+         static_cast<float>(cycle) * shift;
+}
+
+float along_ground(const Vec3& d) { return glm::length(Vec2(d.x, d.z)); }
+
+// Ground contact events of foot k, as frame numbers (the later ones may be
+// past the cycle's frames): heel strike (the first frame with some of the
+// sole on the ground), foot flat (heel and toes on the ground), heel-off
+// (the last frame of foot flat) and toe-off (the last frame with the toes
+// on the ground). -1 where not found.
+struct Stance {
+  int strike = -1, flat = -1, heel_off = -1, toe_off = -1;
+};
+
+Stance stance_of(const Measured& w, int k) {
+  auto at = [&](const std::vector<float>& v, int i) {
+    return v[((i % w.n) + w.n) % w.n];
+  };
+  auto heel = [&](int i) { return at(w.heel_low[k], i) < kOnGround; };
+  auto toes = [&](int i) { return at(w.toe_low[k], i) < kOnGround; };
+  Stance s;
+  for (int i = 0; i < w.n && s.strike < 0; ++i)
+    if ((heel(i) || toes(i)) && !heel(i - 1) && !toes(i - 1)) s.strike = i;
+  if (s.strike < 0) return s;
+  const int end = s.strike + w.n;
+  int i = s.strike;
+  while (i < end && !(heel(i) && toes(i))) ++i;
+  if (i == end) return s;
+  s.flat = i;
+  while (i + 1 < end && heel(i + 1) && toes(i + 1)) ++i;
+  s.heel_off = i;
+  while (i + 1 < end && toes(i + 1)) ++i;
+  s.toe_off = i;
+  return s;
+}
+
+// The default walker and the same cycle sampled 10x denser (which also
+// sees what happens between the default's frames), with their shifts.
+struct Sampled {
+  const char* name;
+  const Measured* w;
+  Vec3 shift;
+};
+const std::vector<Sampled>& default_and_dense() {
+  static const Measured dense = [] {
+    WalkerOptions o;
+    o.frames = 370;
+    o.fps = 300.0f;
+    return Measured(o);
+  }();
+  static const std::vector<Sampled> all = {
+      {"37 frames", &walker(), cycle_shift({})},
+      {"370 frames", &dense, cycle_shift({})}};
+  return all;
 }
 
 // Rotation vector of q (axis * angle, radians), shortest arc.
@@ -382,6 +470,113 @@ TEST(BuiltinWalker, StanceFootDoesNotSlideInMidStance) {
   }
 }
 
+// Gait's foot repair locks the ankle joint in world space in mid stance and,
+// as the heel rises, pivots the foot about the locked toe joint. Real walking
+// does the same (and so do the CMU clips): the heel strikes, the foot is flat
+// by 8-12% of the cycle, the ankle stays put until heel-off, then the toes do
+// until toe-off. The three tests below check that the walker does too.
+TEST(BuiltinWalkerFeet, HeelStrikesFirstAndTheFootIsFlatSoonAfter) {
+  for (const Sampled& sampled : default_and_dense()) {
+    const Measured& w = *sampled.w;
+    for (int k = 0; k < 2; ++k) {
+      SCOPED_TRACE(std::string(sampled.name) + (k == 0 ? " left" : " right"));
+      const Stance s = stance_of(w, k);
+      ASSERT_GE(s.strike, 0);
+      ASSERT_GT(s.flat, s.strike);
+      // The heel touches first: only the heel is down at the strike.
+      EXPECT_LT(w.heel_low[k][s.strike], kOnGround);
+      EXPECT_GE(w.toe_low[k][s.strike], kOnGround);
+      // Flat by 12% of the cycle.
+      EXPECT_LE(s.flat - s.strike, std::lround(0.12 * w.n));
+      // The foot rolls down on its heel: the ankle joint barely moves along
+      // the ground meanwhile.
+      const int ankle = w.side[k].foot;
+      const Vec3 at_strike = joint_at(w, ankle, s.strike, sampled.shift);
+      float moved = 0.0f;
+      for (int i = s.strike; i <= s.flat; ++i)
+        moved = std::max(
+            moved,
+            along_ground(joint_at(w, ankle, i, sampled.shift) - at_strike));
+      EXPECT_LT(moved, 0.015f);
+    }
+  }
+}
+
+TEST(BuiltinWalkerFeet, AnkleJointStaysPutFromFootFlatToHeelOff) {
+  for (const Sampled& sampled : default_and_dense()) {
+    const Measured& w = *sampled.w;
+    for (int k = 0; k < 2; ++k) {
+      SCOPED_TRACE(std::string(sampled.name) + (k == 0 ? " left" : " right"));
+      const Stance s = stance_of(w, k);
+      ASSERT_GE(s.heel_off, 0);
+      // The foot is flat through mid stance, to at least 25% of the cycle.
+      EXPECT_GE(s.heel_off - s.strike, std::lround(0.25 * w.n));
+      const int ankle = w.side[k].foot;
+      const Vec3 at_flat = joint_at(w, ankle, s.flat, sampled.shift);
+      float along = 0.0f, up = 0.0f;
+      for (int i = s.flat; i <= s.heel_off; ++i) {
+        const Vec3 d = joint_at(w, ankle, i, sampled.shift) - at_flat;
+        along = std::max(along, along_ground(d));
+        up = std::max(up, std::abs(d.y));
+      }
+      EXPECT_LT(along, 0.003f);
+      EXPECT_LT(up, 0.003f);
+    }
+  }
+}
+
+TEST(BuiltinWalkerFeet, FootPivotsAboutTheToeJointFromHeelOffToToeOff) {
+  for (const Sampled& sampled : default_and_dense()) {
+    const Measured& w = *sampled.w;
+    for (int k = 0; k < 2; ++k) {
+      SCOPED_TRACE(std::string(sampled.name) + (k == 0 ? " left" : " right"));
+      const Stance s = stance_of(w, k);
+      ASSERT_GE(s.toe_off, 0);
+      // Terminal stance and pre-swing: ~30% of the cycle; the toes leave
+      // the ground ~60% of the cycle after the heel strike.
+      EXPECT_GE(s.toe_off - s.heel_off, std::lround(0.2 * w.n));
+      EXPECT_NEAR(static_cast<double>(s.toe_off - s.strike) / w.n, 0.6, 0.04);
+      const int toe = w.side[k].toe;
+      const Vec3 at_heel_off = joint_at(w, toe, s.heel_off, sampled.shift);
+      float moved = 0.0f;
+      for (int i = s.heel_off; i <= s.toe_off; ++i)
+        moved = std::max(moved, glm::length(joint_at(w, toe, i, sampled.shift) -
+                                            at_heel_off));
+      EXPECT_LT(moved, 0.003f);
+      // ...while the heel rises well off the ground.
+      EXPECT_GT(w.heel_low[k][s.toe_off % w.n], 0.05f);
+    }
+  }
+}
+
+TEST(BuiltinWalkerFeet, PlantsHoldForOtherStridesAndHeights) {
+  WalkerOptions shorter, longer, small;
+  shorter.stride_scale = 0.8f;
+  longer.stride_scale = 1.2f;
+  small.height = 1.5f;
+  for (const WalkerOptions& o : {shorter, longer, small}) {
+    SCOPED_TRACE("stride_scale " + std::to_string(o.stride_scale) + " height " +
+                 std::to_string(o.height));
+    const Measured w(o);
+    const Vec3 shift = cycle_shift(o);
+    for (int k = 0; k < 2; ++k) {
+      SCOPED_TRACE(k == 0 ? "left" : "right");
+      const Stance s = stance_of(w, k);
+      ASSERT_GE(s.toe_off, 0);
+      const Vec3 ankle0 = joint_at(w, w.side[k].foot, s.flat, shift);
+      for (int i = s.flat; i <= s.heel_off; ++i)
+        EXPECT_LT(glm::length(joint_at(w, w.side[k].foot, i, shift) - ankle0),
+                  0.003f)
+            << i;
+      const Vec3 toe0 = joint_at(w, w.side[k].toe, s.heel_off, shift);
+      for (int i = s.heel_off; i <= s.toe_off; ++i)
+        EXPECT_LT(glm::length(joint_at(w, w.side[k].toe, i, shift) - toe0),
+                  0.003f)
+            << i;
+    }
+  }
+}
+
 TEST(BuiltinWalker, FeetStayOnOrAboveTheGround) {
   const Measured& w = walker();
   for (int i = 0; i < w.n; ++i) {
@@ -541,6 +736,81 @@ TEST(BuiltinWalker, IsDeterministic) {
   }
   EXPECT_EQ(a.mesh->positions, b.mesh->positions);
   EXPECT_EQ(a.mesh->indices, b.mesh->indices);
+}
+
+// Gait's own view of the built-in walker (its embedded default): the cycle
+// analysis, and the quality of the neutral deformation (no change at all),
+// which replays the cycle with Gait's foot locks and IK.
+const Result<CycleAnalysis>& gait_analysis() {
+  static const Result<CycleAnalysis> analysis = []() -> Result<CycleAnalysis> {
+    const Character c = builtin_character();
+    const Result<LegMap> legs = detect_leg_map(c.skeleton);
+    if (!legs.ok()) return legs.status();
+    return analyze_cycle(c, *legs);
+  }();
+  return analysis;
+}
+
+TEST(BuiltinWalkerInGait, AnalysisFindsAHumanStanceAndKeepsTheFeetPlanted) {
+  const Result<CycleAnalysis>& a = gait_analysis();
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  SCOPED_TRACE(format_cycle_report(*a));
+  const CycleReport& r = a->report;
+  for (int s = 0; s < kSideCount; ++s) {
+    EXPECT_GE(r.feet[s].stance_fraction, 0.5f)
+        << side_name(static_cast<Side>(s));
+    EXPECT_LE(r.feet[s].stance_fraction, 0.75f)
+        << side_name(static_cast<Side>(s));
+  }
+  EXPECT_GT(r.double_support_fraction, 0.0f);
+  // The analysed cycle plants the feet where the walker does: over each run
+  // of Supporting (where Gait locks the ankle), the ankle stays within 1 cm
+  // of where it was when the run began. (The runs begin one frame after the
+  // heel strike, while the heel still rolls the ankle ~5 mm forward.)
+  const Cycle& c = a->cycle;
+  const int n = c.frame_count;
+  auto ankle = [&](int s, int f) {
+    const int cycle = f / n;
+    std::vector<Transform> model(c.joint_count());
+    local_to_model_unchecked(c.skeleton.parents, c.frame(f % n), model);
+    RootFrame root = c.root[f % n];
+    root.x += cycle * (c.root[n].x - c.root[0].x);
+    root.z += cycle * (c.root[n].z - c.root[0].z);
+    return transform_point(root.to_transform(),
+                           model[c.legs.legs[s].foot].translation);
+  };
+  for (int s = 0; s < kSideCount; ++s) {
+    int runs = 0;
+    for (int f = 0; f < n; ++f) {
+      if (c.phases[s][f] != FootPhase::kSupporting ||
+          c.phases[s][(f + n - 1) % n] == FootPhase::kSupporting)
+        continue;
+      ++runs;
+      const Vec3 lock = ankle(s, f);
+      float drift = 0.0f;
+      for (int g = f; g < f + n && c.phases[s][g % n] == FootPhase::kSupporting;
+           ++g)
+        drift = std::max(drift, along_ground(ankle(s, g) - lock));
+      EXPECT_LT(drift, 0.01f)
+          << side_name(static_cast<Side>(s)) << " foot, Supporting from frame "
+          << f << ": the analysed cycle moves the planted ankle";
+    }
+    EXPECT_EQ(runs, 1) << side_name(static_cast<Side>(s));
+  }
+}
+
+TEST(BuiltinWalkerInGait, NeutralDeformationIsValidWithNoIkError) {
+  const Result<CycleAnalysis>& a = gait_analysis();
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  const auto asset = MotionAsset::prepare(a->cycle, QualitySettings{});
+  ASSERT_TRUE(asset.ok()) << asset.status().to_string();
+  const QualitySample q = evaluate_quality(**asset, DeformParams{});
+  EXPECT_TRUE(q.valid()) << discard_reason_name(q.reason) << ": ik_error "
+                         << q.ik_error << " m, planted drift "
+                         << q.planted_drift << " m, joint jump " << q.joint_jump
+                         << " rad, separation " << q.min_separation << " m";
+  EXPECT_EQ(q.ik_error, 0.0f);
+  EXPECT_EQ(q.quality, 1.0f);
 }
 
 TEST(BuiltinWalkerOptions, HeightScalesLengthsAndSpeed) {

@@ -15,23 +15,20 @@
 namespace gait {
 namespace {
 
-// A small bake of the CMU 02_01 walk (the built-in walker's rocker foot is
-// not planted yet; see tests/clip_cases.h).
+// A small bake of the built-in walker (no data files needed): facings of
+// +-0.6 rad only, so a sideways walk is outside it.
 std::shared_ptr<const ParamIndex> small_index() {
   static std::shared_ptr<const ParamIndex> index = [] {
-    const auto dir = test::data_dir();
-    if (dir.empty()) return std::shared_ptr<const ParamIndex>();
-    Result<Character> imported = import_character((dir / "bvh/cmu_02_01_walk.bvh").string());
-    if (!imported.ok()) return std::shared_ptr<const ParamIndex>();
-    Character ch = std::move(imported).value();
+    Character ch = builtin_character();
     Result<LegMap> legs = detect_leg_map(ch.skeleton);
+    if (!legs.ok()) return std::shared_ptr<const ParamIndex>();
     Result<CycleAnalysis> a = analyze_cycle(ch, *legs);
+    if (!a.ok()) return std::shared_ptr<const ParamIndex>();
     BakeOptions o;
     o.box.turn = {-1.5f, 1.5f, 13};
     o.box.stride = {0.0f, 1.5f, 16};
     o.box.facing = {-0.6f, 0.6f, 7};
     o.box.cadence = {0.6f, 1.4f, 5};
-    if (!a.ok()) return std::shared_ptr<const ParamIndex>();
     Result<BakeResult> b = bake(a->cycle, o);
     if (!b.ok()) return std::shared_ptr<const ParamIndex>();
     Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(b->asset);
@@ -54,13 +51,11 @@ std::unique_ptr<Controller> make() {
   return c.ok() ? std::move(c).value() : nullptr;
 }
 
-#define MAKE_CONTROLLER(c)     \
-  GAIT_REQUIRE_DATA(data_dir_); \
-  auto c = make();             \
+#define MAKE_CONTROLLER(c) \
+  auto c = make();         \
   ASSERT_NE(c, nullptr)
 
 TEST(Controller, CreateRejectsNullIndexAndBadSettings) {
-  GAIT_REQUIRE_DATA(data_dir_);
   ASSERT_NE(small_index(), nullptr) << "the built-in walker's bake has no valid sample";
   EXPECT_EQ(Controller::create(nullptr).status().code(), StatusCode::kInvalidArgument);
   ControllerSettings s;
@@ -69,6 +64,16 @@ TEST(Controller, CreateRejectsNullIndexAndBadSettings) {
   s = {};
   s.max_speed = -1.0f;
   EXPECT_EQ(Controller::create(small_index(), s).status().code(), StatusCode::kInvalidArgument);
+  for (float clearance : {-0.01f, 0.2f, std::numeric_limits<float>::quiet_NaN()}) {
+    s = {};
+    s.leg_clearance = clearance;
+    Result<std::unique_ptr<Controller>> c = Controller::create(small_index(), s);
+    EXPECT_EQ(c.status().code(), StatusCode::kInvalidArgument) << clearance;
+    EXPECT_NE(c.status().message().find("leg_clearance"), std::string::npos);
+  }
+  s = {};
+  s.leg_clearance = 0.0f;
+  EXPECT_TRUE(Controller::create(small_index(), s).ok());
 }
 
 TEST(Controller, RefusesNonFiniteAndNegativeInputWithoutChangingState) {
@@ -161,6 +166,23 @@ TEST(Controller, WalksAPathAfterAnySequenceOfBadInputs) {
   EXPECT_TRUE(cmd.arrived);
   EXPECT_LT(glm::length(c->position() - target), 0.15f);
   EXPECT_TRUE(pose_finite(*c));
+}
+
+TEST(Controller, GivesUpFacingForVelocityOutsideTheQualitySpace) {
+  // Facing +Z while asked to walk along +X at 0.3 m/s: the bake holds no
+  // facing offset beyond 0.6 rad, so the nearest sample for the request as
+  // given walks in place. The controller halves the offset until a sample
+  // gives the speed: it walks along +X, facing between +Z and +X.
+  MAKE_CONTROLLER(c);
+  ASSERT_TRUE(c->teleport({0.0f, 0.0f}, 0.0f).ok());
+  for (int i = 0; i < 60 * 8; ++i) ASSERT_TRUE(c->tick(1.0f / 60, {0.3f, 0.0f}, 0.0f).ok());
+  EXPECT_EQ(c->state(), LocomotionState::kWalking);
+  EXPECT_GT(c->position().x, 0.5f * 0.3f * 8.0f);  // at least half the asked-for progress
+  EXPECT_LT(std::abs(c->position().y), 1.0f);  // turning from +Z onto +X: ~0.5 m
+  const float facing = yaw_of(c->root_transform().rotation);
+  EXPECT_GT(facing, 0.2f);      // turned toward the travel...
+  EXPECT_LT(facing, kPi / 2 + 0.1f);  // ...no further than it
+  EXPECT_LE(std::abs(c->params().facing), 0.6f + 1e-3f);  // within the valid offsets
 }
 
 TEST(PathFollower, RejectsBadPathsAndSlowsOnArrival) {

@@ -136,6 +136,18 @@ TEST(FuzzRegressionAsset, ScalesWhoseProductOverflows) {
   expect_rejected(b, kBadPose);
 }
 
+TEST(FuzzRegressionAsset, ZeroScaleAboveAHugeOne) {
+  // Found on the CMU asset after the first fix: LeftUpLeg scale.x = 0 and
+  // LeftFoot scale.x = 1e38. Their product, the foot's model scale, is 0,
+  // which passed a bound on model-space transforms alone; the IK still went
+  // NaN. Local transforms are now bounded too (scales 0.001..1000).
+  Bytes b = frozen_bytes();
+  put_f32(b, local_offset(b, 3, 1) + 4 * 7, 0.0f);         // left_upper scale.x
+  put_f32(b, local_offset(b, 3, 3) + 4 * 7, 1.0169113e38f);  // left_foot scale.x
+  reseal(b);
+  expect_rejected(b, kBadPose);
+}
+
 TEST(FuzzRegressionAsset, RootTrajectoryFarAway) {
   // Found on the CMU asset (root frame 6 z = 7.6e31); frame 4 of the frozen file.
   Bytes b = frozen_bytes();
@@ -216,6 +228,61 @@ TEST(FuzzRegressionAsset, BoxWhoseGridCountWrapsToZeroIn64Bits) {
   for (int axis = 0; axis < 4; ++axis) put_i32(b, box_offset(b) + 12 * axis + 8, 65536);
   reseal(b);
   expect_loads_and_runs(b);
+}
+
+// Finding 4 (gait_fuzz_asset: libFuzzer timeout in advance_path()). The
+// loader accepted any finite, positive fps; at fps = 1.5e20 a tick advanced
+// the cycle by ~1e18 frames, and advance_path()'s per-cycle loop ran for
+// ever (u1 -= N no longer changed u1). Cycle::validate() now requires fps in
+// (0, 1000].
+TEST(FuzzRegressionAsset, AbsurdFrameRate) {
+  Bytes b = frozen_bytes();
+  put_f32(b, local_offset(b, 0, 0) - 8, 1.4979e20f);  // fps (then frame count, then locals)
+  reseal(b);
+  expect_rejected(b, "cycle fps must be in (0, 1000]");
+}
+
+// Finding 5 (found while fixing finding 4, then covered by gait_fuzz_
+// controller's fuzzed desc timing). The same loop, and the substep count
+// ceil(dt / max_substep) (a float-to-int conversion that overflows), were
+// unbounded for settings create() accepted: max_substep = max_tick = 1e30
+// and tick(1e30, ...) never returned; max_substep = 1e-30 overflowed the
+// cast. create() now requires max_substep in [0.001, 1] s and max_tick
+// <= 10 s, so a tick is bounded work.
+TEST(FuzzRegressionController, TimingSettingsThatMakeATickUnboundedAreRefused) {
+  auto asset = read_motion_asset(frozen_bytes(), "asset_v1_small.gait");
+  ASSERT_TRUE(asset.ok()) << asset.status().to_string();
+  auto index = ParamIndex::build(*asset);
+  ASSERT_TRUE(index.ok()) << index.status().to_string();
+  auto refused = [&](float substep, float tick) {
+    ControllerSettings s;
+    s.max_substep = substep;
+    s.max_tick = tick;
+    auto c = Controller::create(*index, s);
+    if (c.ok()) return false;
+    EXPECT_EQ(c.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(c.status().message().find("max_substep must be 0.001..1 s and max_tick <= 10 s"),
+              std::string::npos)
+        << c.status().message();
+    return true;
+  };
+  EXPECT_TRUE(refused(1e30f, 1e30f));
+  EXPECT_TRUE(refused(1e-30f, 0.5f));
+  EXPECT_TRUE(refused(1.0f / 60.0f, 11.0f));
+  EXPECT_TRUE(refused(2.0f, 0.5f));
+  // The bounds themselves are fine, and the largest tick is bounded work.
+  EXPECT_FALSE(refused(1e-3f, 0.5f));
+  EXPECT_FALSE(refused(1.0f, 10.0f));
+  ControllerSettings s;
+  s.max_substep = 1e-3f;
+  s.max_tick = 10.0f;
+  auto c = Controller::create(*index, s);
+  ASSERT_TRUE(c.ok()) << c.status().to_string();
+  TickReport report;
+  ASSERT_TRUE((*c)->tick(1e30f, Vec2(0.0f, 1.0f), 0.0f, &report).ok());
+  EXPECT_TRUE(report.clamped);
+  EXPECT_EQ(report.substeps, 10000);
+  EXPECT_TRUE(is_finite((*c)->root_transform().translation));
 }
 
 TEST(FuzzRegressionAsset, FrozenAssetStillLoadsAndRunsFinite) {

@@ -163,35 +163,41 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
 
 // Sagittal angles of the left leg over one cycle (degrees; phase 0 = left
-// heel strike, opposite strike 0.5, toe-off ~0.61), after Winter's
+// heel strike, opposite strike 0.5, toe-off ~0.6), after Winter's
 // normal-cadence data and Perry's phase descriptions. The keys were tuned so
-// that, on this skeleton, the two feet meet the ground together in double
-// support (small push-off corrections), the swing foot clears the ground by
-// ~1.7 cm and the stride comes out ~1.44 m.
-// Hip flexion (+) of the thigh relative to the pelvis: ~32 at heel strike,
-// ~-12 (extension) late in stance, 34 peak late in swing. The pelvis' anterior
-// tilt (kPelvisTilt) makes the thigh +21 .. -23 deg against the vertical.
+// that, on this skeleton, the feet need only small corrections to stay
+// planted (see "The walk" below): the swinging heel comes down at about the
+// height and speed of the ground, the foot lands with ~9 deg of pitch (so its
+// heel rocker moves the ankle ~1.3 cm), the body's speed stays within
+// ~0.9-1.35 m/s, the swing foot clears the ground by ~1.7 cm and the stride
+// comes out ~1.32 m.
+// Hip flexion (+) of the thigh relative to the pelvis: ~31 at heel strike,
+// ~-12 (extension) late in stance, ~34 peak late in swing, retracting before
+// the strike. The pelvis' anterior tilt (kPelvisTilt) makes the thigh
+// +21 .. -22 deg against the vertical.
 const PeriodicSpline& hip_curve() {
   static const PeriodicSpline s{
-      {0.00, 30.5}, {0.06, 29.0}, {0.12, 25.5},  {0.20, 17.5},  {0.30, 6.5},
+      {0.00, 31.5}, {0.06, 29.5}, {0.12, 25.5},  {0.20, 17.5},  {0.30, 6.5},
       {0.40, -3.0}, {0.47, -8.5}, {0.52, -11.5}, {0.57, -10.0}, {0.62, -1.5},
       {0.70, 12.0}, {0.78, 25.0}, {0.86, 32.5},  {0.92, 33.5}};
   return s;
 }
-// Knee flexion (+): 4 at heel strike, ~18 loading response, ~5 late in mid
-// stance, ~32 at toe-off, ~62 peak in swing.
+// Knee flexion (+): ~8 at heel strike (it starts to flex just before it,
+// which brings the heel to rest), ~18 loading response, ~5 late in mid
+// stance, ~30 at toe-off, ~62 peak in swing.
 const PeriodicSpline& knee_curve() {
   static const PeriodicSpline s{
-      {0.00, 7.5},  {0.06, 12.5}, {0.13, 17.5},  {0.22, 14.0}, {0.30, 9.0},
+      {0.00, 8.5},  {0.06, 13.0}, {0.13, 17.5},  {0.22, 13.0}, {0.30, 7.5},
       {0.38, 5.5},  {0.46, 4.5},  {0.51, 6.5},   {0.56, 13.0}, {0.59, 23.0},
       {0.62, 35.0}, {0.66, 47.0}, {0.715, 61.0}, {0.77, 60.0}, {0.83, 45.0},
       {0.90, 19.0}, {0.95, 4.0}};
   return s;
 }
-// Ankle dorsiflexion (+) / plantarflexion (-): 0 at heel strike, ~-6 after
+// Ankle dorsiflexion (+) / plantarflexion (-): -4 at heel strike, ~-6 after
 // it, ~+11 late in stance, ~-17 at toe-off, slightly dorsiflexed in mid swing
-// for toe clearance. In mid stance the ankle is replaced by the angle that
-// keeps the sole flat (see WalkModel::angles), within ~4 deg of these keys.
+// for toe clearance. From heel strike to heel rise the ankle is replaced by
+// the angle that gives the foot its stance pitch (see WalkModel::angles),
+// within a few degrees of these keys.
 const PeriodicSpline& ankle_curve() {
   static const PeriodicSpline s{
       {0.00, -4.0}, {0.07, -6.0}, {0.15, -1.0}, {0.25, 4.0},   {0.35, 7.5},
@@ -562,7 +568,6 @@ class WalkModel {
     return a;
   }
 
-
   // Left-leg segment orientations for angles at the leg's phase t. The leg
   // does not follow the pelvis' yaw and roll (the hip joint absorbs them),
   // so a planted foot does not turn or roll with the pelvis.
@@ -682,8 +687,10 @@ class WalkModel {
       const double h = 0.05;
       const auto ap = miss(da + h, dk), am = miss(da - h, dk);
       const auto kp = miss(da, dk + h), km = miss(da, dk - h);
-      const double ja[2] = {(ap[0] - am[0]) / (2 * h), (ap[1] - am[1]) / (2 * h)};
-      const double jk[2] = {(kp[0] - km[0]) / (2 * h), (kp[1] - km[1]) / (2 * h)};
+      const double ja[2] = {(ap[0] - am[0]) / (2 * h),
+                            (ap[1] - am[1]) / (2 * h)};
+      const double jk[2] = {(kp[0] - km[0]) / (2 * h),
+                            (kp[1] - km[1]) / (2 * h)};
       // (J^T J + lambda I) s = J^T e
       const double aa = ja[0] * ja[0] + ja[1] * ja[1];
       const double ak = ja[0] * jk[0] + ja[1] * jk[1];
@@ -780,9 +787,9 @@ class WalkModel {
     const auto heel = lowest(lead, l0);
     const float own = lowest(side, a1).second;
     const Vec3 v_toe = (a1.toe - a0.toe) / static_cast<float>(e);
-    const Vec3 v_heel = (sole_point(lead, l1, heel.first) -
-                         sole_point(lead, l0, heel.first)) /
-                        static_cast<float>(e);
+    const Vec3 v_heel =
+        (sole_point(lead, l1, heel.first) - sole_point(lead, l0, heel.first)) /
+        static_cast<float>(e);
     const float span = static_cast<float>(kOppositeStrike - kPullStart);
     Landing& l = landing_[static_cast<int>(side)];
     l.rate = span * Vec2(v_heel.y - v_toe.y, v_heel.z - v_toe.z);
@@ -858,8 +865,9 @@ class Walk {
           const Vec3 free = model_.chain(side, tau, a).toe;
           const double u = (t - kToeOff) / (kRelease - kToeOff);
           const float b = static_cast<float>(smooth01(u));
-          const float bump = static_cast<float>(
-              16.0 * u * u * (1.0 - u) * (1.0 - u) * kLiftBump * model_.scale());
+          const float bump =
+              static_cast<float>(16.0 * u * u * (1.0 - u) * (1.0 - u) *
+                                 kLiftBump * model_.scale());
           goal = planted + b * (free - planted);
           goal.y = std::max(planted.y, goal.y + bump);
         }
@@ -891,8 +899,8 @@ class Walk {
       float ground = low.second;
       const Side swing = other_side(side);
       if (leg_phase(swing, t0) >= kRelease)
-        ground = std::min(ground,
-                          model_.lowest(swing, model_.prescribed(swing, t0)).second);
+        ground = std::min(
+            ground, model_.lowest(swing, model_.prescribed(swing, t0)).second);
       hips_[m] = Vec3(xz.x, -ground, xz.y);
       const Vec3 d = model_.sole_point(side, c1, low.first) -
                      model_.sole_point(side, c0, low.first);

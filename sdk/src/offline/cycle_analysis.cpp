@@ -528,7 +528,9 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
       const RootFrame& b = root[pw - 2];
       root[k] = {2 * a.x - b.x, 2 * a.z - b.z, root_yaw};
     }
-    const Transform inv_root = inverse(root[k].to_transform());
+    // The synthetic frame N is frame 0's pose: relative to frame 0's root
+    // (its own root is frame 0's moved by one stride, as is the pose).
+    const Transform inv_root = inverse((synth ? root[0] : root[k]).to_transform());
     const auto src = ch.clip.frame(first + f);
     for (int joint = 0; joint < j_count; ++joint) {
       Transform t = src[joint];

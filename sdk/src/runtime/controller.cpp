@@ -37,6 +37,11 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
       !std::isfinite(s.stand_speed))
     return Status{StatusCode::kInvalidArgument,
                   "controller settings: max_speed and stand_speed must be >= 0"};
+  if (!(s.leg_clearance >= 0.0f && s.leg_clearance <= 0.1f))
+    return Status{StatusCode::kInvalidArgument, "controller settings: leg_clearance must be 0..0.1 m"};
+  if (!(s.max_substep >= 1e-3f && s.max_substep <= 1.0f && s.max_tick <= 10.0f))  // bounded work
+    return Status{StatusCode::kInvalidArgument,  // per tick (fuzz finding, regression_test.cpp)
+                  "controller settings: max_substep must be 0.001..1 s and max_tick <= 10 s"};
   std::unique_ptr<Controller> c(new Controller());
   c->index_ = std::move(index);
   c->asset_ = &c->index_->asset();
@@ -80,6 +85,7 @@ void Controller::reset() {
   state_ = LocomotionState::kStanding;
   for (bool& l : locked_) l = false;
   since_query_ = 1e9f;
+  for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
 }
@@ -91,6 +97,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   // The world facing is path heading + theta(u) + facing offset.
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
+  for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
   return Status::Ok();
@@ -133,7 +140,6 @@ FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParam
 void Controller::update_target(Vec2 velocity, float heading) {
   float speed = glm::length(velocity);
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
-  Outcome want;
   float turn_rate = 0.0f, facing = params_.facing;
   if (state_ == LocomotionState::kWalking) {
     const float travel = std::atan2(velocity.x, velocity.y);
@@ -146,20 +152,50 @@ void Controller::update_target(Vec2 velocity, float heading) {
     target_ = params_;
     return;
   }
+  const bool moved = std::abs(speed - last_speed_) > 0.02f ||
+                     std::abs(turn_rate - last_query_.turn_rate) > 0.02f ||
+                     std::abs(wrap_angle(facing - last_query_.facing_offset)) > 0.02f;
+  if (!moved && since_query_ < settings_.requery_interval) return;
+  since_query_ = 0.0f;
+  last_speed_ = speed;
+  last_query_.turn_rate = turn_rate;
+  last_query_.facing_offset = facing;
+  // Velocity before facing: where the quality space has no valid
+  // deformation that walks at the desired speed and turn rate with the
+  // desired facing offset (walking sideways, say), the character faces
+  // closer to its travel. The offset is tried as asked and halved up to
+  // kFacingRetries times; the candidate that best gives the speed and turn
+  // rate wins, the facing error counting a quarter as much.
+  const ParamIndexOptions& units = index_->options();
+  Solved best;
+  float best_err = 0.0f;
+  for (int tries = 0; tries < kFacingRetries; ++tries) {
+    const float f = facing * std::ldexp(1.0f, -tries);
+    Solved c;
+    if (!solve_target(speed, turn_rate, f, &c)) break;  // no sample
+    const float es = (c.speed - speed) / units.speed_unit;
+    const float et = (c.turn_rate - turn_rate) / units.turn_rate_unit;
+    const float ef = wrap_angle(c.params.facing - facing) / (4.0f * units.facing_unit);
+    const float err = es * es + et * et + ef * ef;
+    if (tries == 0 || err < best_err) {
+      best = c;
+      best_err = err;
+    }
+    if (std::abs(f) < 0.05f || err < 0.04f) break;  // facing ~0, or within 0.2 units
+  }
+  if (best.quality < 0.0f) return;  // no sample: keep the current target
+  target_ = best.params;
+  quality_ = best.quality;
+}
+
+bool Controller::solve_target(float speed, float turn_rate, float facing, Solved* out) const {
+  Outcome want;
   want.speed_along = speed * std::cos(facing);
   want.speed_across = -speed * std::sin(facing);
   want.turn_rate = turn_rate;
   want.facing_offset = facing;
-
-  const bool moved = std::abs(want.speed_along - last_query_.speed_along) > 0.02f ||
-                     std::abs(want.speed_across - last_query_.speed_across) > 0.02f ||
-                     std::abs(want.turn_rate - last_query_.turn_rate) > 0.02f ||
-                     std::abs(want.facing_offset - last_query_.facing_offset) > 0.02f;
-  if (!moved && since_query_ < settings_.requery_interval) return;
-  since_query_ = 0.0f;
-  last_query_ = want;
   ParamMatch m;
-  if (!index_->find({want}, &m).ok() || m.sample < 0) return;
+  if (!index_->find({want}, &m).ok() || m.sample < 0) return false;
   const QualitySample& q = asset_->samples()[m.sample];
   // The sample anchors a neighbourhood the bake found valid: between it and
   // a grid neighbour that is valid too, solve for the parameters that give
@@ -204,8 +240,11 @@ void Controller::update_target(Vec2 velocity, float heading) {
   t.turn = std::clamp(turn_exact, q.params.turn - lo[0], q.params.turn + hi[0]);
   t.stride = std::max(0.0f, std::clamp(s_exact, q.params.stride - lo[1], q.params.stride + hi[1]));
   t.facing = std::clamp(facing, q.params.facing - lo[2], q.params.facing + hi[2]);
-  target_ = t;
-  quality_ = q.quality;
+  out->params = t;
+  out->quality = q.quality;
+  out->speed = t.stride * cad * v0_;  // what these parameters give
+  out->turn_rate = t.turn * cad / std::max(c.duration(), 1e-3f);
+  return true;
 }
 
 void Controller::step(float h, Vec2 velocity, float heading) {
@@ -294,6 +333,9 @@ void Controller::update_locks() {
       locked_[s] = false;
     } else if (!locked_[s]) {
       locks_[s] = fk_lock_at(side, path_, params_, u_);
+      // Where keep_legs_apart() had pushed the landing foot, if it had.
+      if (push_[s].x * push_[s].x + push_[s].z * push_[s].z < 0.01f)  // at most 10 cm
+        locks_[s].position += Vec3(push_[s].x, 0.0f, push_[s].z);
       locked_[s] = true;
     }
   }
@@ -393,6 +435,23 @@ void Controller::compute_pose() {
       rep.leg[s].lower_rotation = model_[l.lower].rotation;
       rep.leg[s].foot_rotation = model_[l.foot].rotation;
     }
+  }
+  {
+    // Keep the swinging leg clear of the planted one through parameter
+    // changes (fk[] holds the legs as lowered by the pelvis drop).
+    float radii[kSideCount][3];
+    for (int s = 0; s < kSideCount; ++s) {
+      const LegGeometry& g = asset_->leg(static_cast<Side>(s));
+      radii[s][0] = g.thigh_radius;
+      radii[s][1] = g.shin_radius;
+      radii[s][2] = g.foot_radius;
+    }
+    FootTarget before[kSideCount] = {rep.goal[0], rep.goal[1]};
+    keep_legs_apart(fk, in, radii, settings_.leg_clearance, 3, set.soft_ik_start,
+                    Vec3(0.0f, 0.0f, 1.0f), &rep);
+    // A Landing foot plants where it was pushed to (update_locks()).
+    for (int s = 0; s < kSideCount; ++s)
+      push_[s] = root_.rotation * (rep.goal[s].position - before[s].position);
   }
   // Lower the body by the pelvis drop.
   if (rep.pelvis_drop > 0.0f) {

@@ -25,8 +25,8 @@ float Cycle::cycle_length() const {
 Status Cycle::validate() const {
   GAIT_RETURN_IF_ERROR(skeleton.validate());
   GAIT_RETURN_IF_ERROR(legs.validate(skeleton));
-  if (!(fps > 0.0f) || !std::isfinite(fps))
-    return {StatusCode::kInvalidArgument, "cycle fps must be positive"};
+  if (!(fps > 0.0f) || !(fps <= 1000.0f))  // a huge fps hung advance_path (fuzz finding)
+    return {StatusCode::kInvalidArgument, "cycle fps must be in (0, 1000]"};
   if (frame_count < 4)
     return {StatusCode::kInvalidArgument,
             "cycle needs at least 4 frames, has " + std::to_string(frame_count)};

@@ -178,4 +178,76 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
   return Status::Ok();
 }
 
+namespace {
+
+// The legs' capsules (thigh, shin, foot) as solved, and the closest pair.
+struct LegGap {
+  float separation = 1e9f;
+  Vec3 on_swing{0.0f};
+  Vec3 on_other{0.0f};
+};
+
+LegGap leg_gap(const LegPose fk[kSideCount], const LegRepair& rep,
+               const float radii[kSideCount][3], int swing) {
+  Capsule caps[kSideCount][3];
+  for (int s = 0; s < kSideCount; ++s) {
+    const LegSolve& l = rep.leg[s];
+    caps[s][0] = {fk[s].upper.translation, l.knee, radii[s][0]};
+    caps[s][1] = {l.knee, l.ankle, radii[s][1]};
+    caps[s][2] = {l.ankle, l.tip, radii[s][2]};
+  }
+  LegGap g;
+  const int other = 1 - swing;
+  for (const Capsule& x : caps[swing])
+    for (const Capsule& y : caps[other]) {
+      const SegmentClosestPoints c = closest_points_on_segments(x.a, x.b, y.a, y.b);
+      const float sep = std::sqrt(c.distance_squared) - x.radius - y.radius;
+      if (sep < g.separation) g = {sep, c.on_first, c.on_second};
+    }
+  return g;
+}
+
+}  // namespace
+
+float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
+                      const float radii[kSideCount][3], float clearance, int iterations,
+                      float soft_start, const Vec3& forward, LegRepair* rep) {
+  // The leg to move: the one in the air (Flying), else one still settling
+  // (Landing) against one that is planted; never a planted one.
+  auto rank = [&](int s) {
+    const FootPhase ph = in[s].phase.phase;
+    return ph == FootPhase::kFlying ? 2 : ph == FootPhase::kLanding ? 1 : 0;
+  };
+  if (rank(0) == rank(1)) {
+    // Both planted, or both free: nothing to push against (report the gap).
+    return leg_gap(fk, *rep, radii, 0).separation;
+  }
+  const int swing = rank(0) > rank(1) ? 0 : 1;
+  LegGap g = leg_gap(fk, *rep, radii, swing);
+  // The side away from the other leg, for when the closest points coincide
+  // (or are one above the other): from the other hip to the swinging one.
+  Vec3 apart = fk[swing].upper.translation - fk[1 - swing].upper.translation;
+  apart.y = 0.0f;
+  for (int i = 0; i < iterations && g.separation < clearance; ++i) {
+    Vec3 n = g.on_swing - g.on_other;
+    n.y = 0.0f;
+    const float len = glm::length(n);
+    if (len > 1e-4f) {
+      n /= len;
+    } else {
+      const float a = glm::length(apart);
+      if (!(a > 1e-6f)) break;
+      n = apart / a;
+    }
+    FootTarget goal = rep->goal[swing];
+    goal.position += n * (clearance - g.separation);
+    LegSolve solved;
+    if (!solve_leg(fk[swing], goal, soft_start, forward, &solved).ok()) break;
+    rep->goal[swing] = goal;
+    rep->leg[swing] = solved;
+    g = leg_gap(fk, *rep, radii, swing);
+  }
+  return g.separation;
+}
+
 }  // namespace gait

@@ -56,13 +56,23 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
   for (int f = 0; f < n; ++f)
     local_to_model_unchecked(c.skeleton.parents, c.frame(f),
                              std::span(a->model_.data() + static_cast<size_t>(f) * j, j));
-  // Fuzz finding (tests/unit/regression_test.cpp): huge or zero transforms in
-  // a loadable asset overflowed FK and IK to NaN at run time.
-  for (const Transform& m : a->model_)
-    if (!(glm::length(m.translation) <= 1e4f) || !(glm::length(m.scale) <= 1e4f) ||
-        !(std::abs(glm::length(m.rotation) - 1.0f) <= 0.5f))
+  // Fuzz findings (tests/unit/regression_test.cpp): absurd but finite
+  // transforms in a loadable asset (huge or zero scales, huge offsets or
+  // quaternions) overflowed FK and IK to NaN at run time. Each local and
+  // model-space transform must be within 10 km, with scales of 0.001..1000
+  // (either sign) and a near-unit rotation.
+  auto sane = [](const Transform& t) {
+    const Vec3 s = glm::abs(t.scale);
+    return glm::length(t.translation) <= 1e4f &&
+           std::abs(glm::length(t.rotation) - 1.0f) <= 0.5f &&
+           glm::all(glm::greaterThanEqual(s, Vec3(1e-3f))) &&
+           glm::all(glm::lessThanEqual(s, Vec3(1e3f)));
+  };
+  for (size_t i = 0; i < a->model_.size(); ++i)
+    if (!sane(a->model_[i]) || !sane(c.locals[i]))
       return Status{StatusCode::kInvalidArgument,
-                    "cycle poses must be finite, within 10 km of the root, with near-unit rotations"};
+                    "cycle poses must be finite, within 10 km of the root, with scales of "
+                    "0.001..1000 and near-unit rotations"};
   for (int s = 0; s < kSideCount; ++s) {
     const LegJoints& l = c.legs.legs[s];
     LegGeometry& g = a->legs_[s];

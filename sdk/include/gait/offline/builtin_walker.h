@@ -1,7 +1,8 @@
 // The built-in procedural humanoid walker: the SDK's default input when the
 // user gives no file. One self-concatenating walk cycle built from clinical
-// gait data (Winter; Perry), with root motion derived from the leg kinematics
-// so the stance foot stays planted, and a simple skinnable capsule body.
+// gait data (Winter; Perry), with root motion derived from the planted foot
+// (planted the way Gait's foot repair expects: ankle in mid stance, toe joint
+// in push-off), and a simple skinnable capsule body.
 #pragma once
 
 #include "gait/core/status.h"
@@ -19,8 +20,11 @@ struct WalkerOptions {
   float height = 1.75f;
   // Scales the step length (tests only); [0.5, 1.5]. It scales the hip's
   // flexion/extension swing about its mid-range; the root motion is still
-  // derived from the kinematics, so the feet stay planted and the stride
-  // changes roughly in proportion (0.8: 1.19 m, 1.2: 1.68 m).
+  // derived from the planted feet, so they stay planted and the stride
+  // changes roughly in proportion (0.8: 1.05 m, 1.2: 1.59 m). The other
+  // curves are not scaled: below ~0.7 the swing foot skims the ground (the
+  // body is lifted so that it never goes through), and the heel rocker's
+  // ankle travel grows with the scale (~1.3 cm at 1, ~2 cm at 1.2).
   float stride_scale = 1.0f;
 
   // Each field within its documented range; the message names the field, the
@@ -40,9 +44,17 @@ struct WalkerOptions {
 //   frame (frame `frames` would be frame 0 moved by one stride along +Z).
 //   Frame i is phase i / frames of the cycle; phase 0 is the left heel strike,
 //   the right one is at 0.5. The hips carry the world motion (Y up, walking
-//   along +Z from x = z = 0, the lowest sole point on y = 0), derived from
-//   the leg kinematics so the stance foot does not slide. With the defaults:
-//   stride ~1.44 m, ~1.17 m/s, stance ~61% per foot, double support ~22%.
+//   along +Z from x = z = 0, the lowest sole point on y = 0). Each foot, from
+//   its heel strike (phases of its own cycle): the heel touches first and the
+//   foot rolls down on it, flat by 0.08 (the ankle joint moves ~1.3 cm
+//   meanwhile); then the ankle joint stays put (within ~1 mm) until the heel
+//   rises at ~0.28-0.30; then the foot pivots about the toe joint, which stays
+//   put (within ~1 mm) until toe-off at ~0.6. The root motion is what keeps the
+//   foot planted (rolling without slip on the heel, then on the flat sole,
+//   then on the toes); in the second double support the trailing leg's knee
+//   and ankle hold its toe joint in place while the leading foot carries
+//   the body. With the defaults: stride ~1.32 m, ~1.07 m/s, stance ~62% per
+//   foot, double support ~23%.
 // - mesh: one capsule per bone, each vertex bound to its bone (limbs blend with
 //   the parent bone near the proximal joint; feet and toes are rigid),
 //   mid-grey, ~10k triangles; inverse bind = inverse rest model transforms.

@@ -53,6 +53,10 @@ struct ControllerSettings {
   // The ParamIndex is asked again when the desired outcome moved or after
   // this long (s).
   float requery_interval = 0.1f;
+  // The swinging leg is kept this far (m) from the other one (capsules of
+  // the asset's leg radii): its foot is pushed sideways by the shortfall
+  // (keep_legs_apart, leg_solver.h). 0 only stops interpenetration; [0, 0.1].
+  float leg_clearance = 0.02f;
 };
 
 enum class LocomotionState { kWalking, kStopping, kStanding };
@@ -118,6 +122,17 @@ class Controller {
   Controller() = default;
   void step(float h, Vec2 velocity, float heading);
   void update_target(Vec2 velocity, float heading);
+  // Nearest valid parameters for a desired speed, turn rate and facing
+  // offset, with the ground speed (m/s) and turn rate (rad/s) they give;
+  // false if the index has no sample.
+  struct Solved {
+    DeformParams params;
+    float quality = -1.0f;
+    float speed = 0.0f;
+    float turn_rate = 0.0f;
+  };
+  bool solve_target(float speed, float turn_rate, float facing, Solved* out) const;
+  static constexpr int kFacingRetries = 6;
   void update_locks();
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
@@ -138,7 +153,9 @@ class Controller {
   float stand_at_ = 0.0f;
   bool locked_[kSideCount] = {false, false};
   FootLock locks_[kSideCount];
-  Outcome last_query_{};
+  Vec3 push_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};  // keep_legs_apart's, world (last pose)
+  Outcome last_query_{};  // turn rate and facing offset of the last query
+  float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};
   bool has_stop_target_ = false;
   float since_query_ = 1e9f;

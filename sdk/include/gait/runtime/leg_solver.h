@@ -8,6 +8,7 @@
 
 #include "gait/core/math.h"
 #include "gait/core/status.h"
+#include "gait/runtime/capsule.h"
 #include "gait/runtime/cycle.h"
 
 namespace gait {
@@ -104,5 +105,20 @@ struct LegRepair {
 // controller both call this, so they judge and play the same motion.
 Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                    float soft_start, float max_drop, const Vec3& forward, LegRepair* out);
+
+// Run-time clearance between the legs (the controller's, after
+// repair_legs): the quality space was measured with the parameters held, and
+// a change of parameters mid-step can bring the swinging leg into the
+// planted one. The leg that moves is the Flying one, else a Landing one
+// against a planted (Supporting, Departing) one; when a capsule of it comes
+// within `clearance` (m) of a capsule of the other leg, its foot goal is
+// pushed sideways (horizontally, away from the other leg) by the shortfall
+// and the leg solved again, up to `iterations` times. The push grows
+// continuously from zero as the gap closes (a soft barrier), so it adds no
+// pop. Returns the smallest separation left (m; < 0 still penetrating).
+// radii[s] = {thigh, shin, foot}. No allocation.
+float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
+                      const float radii[kSideCount][3], float clearance, int iterations,
+                      float soft_start, const Vec3& forward, LegRepair* rep);
 
 }  // namespace gait

@@ -1,0 +1,101 @@
+// keep_legs_apart(): the run-time clearance between the legs (leg_solver.h).
+#include <gtest/gtest.h>
+
+#include "gait/runtime/leg_solver.h"
+
+namespace gait {
+namespace {
+
+// Two legs in root space (metres, Y up, +Z forward): the left one planted
+// straight under its hip, the right one swinging across in front of it.
+struct CrossedLegs {
+  LegPose fk[kSideCount];
+  FootGoalInput in[kSideCount];
+  float radii[kSideCount][3] = {{0.07f, 0.05f, 0.04f}, {0.07f, 0.05f, 0.04f}};
+
+  explicit CrossedLegs(FootPhase right_phase) {
+    auto leg = [](Vec3 hip, Vec3 knee, Vec3 ankle) {
+      LegPose p;
+      p.upper.translation = hip;
+      p.lower.translation = knee;
+      p.foot.translation = ankle;
+      p.tip = ankle + Vec3(0.0f, -0.05f, 0.15f);
+      return p;
+    };
+    const int l = static_cast<int>(Side::kLeft), r = static_cast<int>(Side::kRight);
+    fk[l] = leg({0.1f, 0.9f, 0.0f}, {0.1f, 0.47f, 0.03f}, {0.1f, 0.08f, 0.0f});
+    fk[r] = leg({-0.1f, 0.9f, 0.0f}, {0.0f, 0.5f, 0.1f}, {0.08f, 0.12f, 0.05f});
+    for (int s = 0; s < kSideCount; ++s) {
+      in[s].lock = {fk[s].foot.translation, fk[s].foot.rotation, fk[s].foot.rotation};
+      in[s].fk_source_rotation = fk[s].foot.rotation;
+      in[s].tip_local = fk[s].tip - fk[s].foot.translation;
+    }
+    in[l].phase.phase = FootPhase::kSupporting;
+    in[r].phase.phase = right_phase;
+  }
+
+  LegRepair repaired() {
+    LegRepair rep;
+    EXPECT_TRUE(repair_legs(fk, in, 0.97f, 0.0f, Vec3(0.0f, 0.0f, 1.0f), &rep).ok());
+    return rep;
+  }
+  float gap(LegRepair* rep, float clearance, int iterations) {
+    return keep_legs_apart(fk, in, radii, clearance, iterations, 0.97f, Vec3(0.0f, 0.0f, 1.0f),
+                           rep);
+  }
+};
+
+TEST(KeepLegsApart, PushesTheSwingingFootOutOfThePlantedLeg) {
+  CrossedLegs legs(FootPhase::kFlying);
+  LegRepair rep = legs.repaired();
+  LegRepair untouched = rep;
+  const float before = legs.gap(&untouched, 0.02f, 0);  // measure only
+  ASSERT_LT(before, 0.0f) << "the crossing pose must interpenetrate";
+  const float after = legs.gap(&rep, 0.02f, 3);
+  EXPECT_GE(after, 0.0f);
+  EXPECT_GT(after, 0.015f);  // close to the 2 cm asked for
+  const int l = static_cast<int>(Side::kLeft), r = static_cast<int>(Side::kRight);
+  // The planted leg is untouched; the swinging foot moved sideways only,
+  // towards its own side (-X: away from the left leg).
+  EXPECT_EQ(rep.leg[l].ankle, untouched.leg[l].ankle);
+  EXPECT_EQ(rep.goal[l].position, untouched.goal[l].position);
+  EXPECT_FLOAT_EQ(rep.goal[r].position.y, untouched.goal[r].position.y);
+  EXPECT_LT(rep.goal[r].position.x, untouched.goal[r].position.x - 0.01f);
+}
+
+TEST(KeepLegsApart, AlreadyClearLegsAreLeftAlone) {
+  CrossedLegs legs(FootPhase::kFlying);
+  const int r = static_cast<int>(Side::kRight);
+  legs.fk[r].foot.translation = {-0.15f, 0.12f, 0.05f};
+  legs.fk[r].lower.translation = {-0.12f, 0.5f, 0.1f};
+  legs.fk[r].tip = legs.fk[r].foot.translation + Vec3(0.0f, -0.05f, 0.15f);
+  LegRepair rep = legs.repaired();
+  const LegRepair before = rep;
+  EXPECT_GT(legs.gap(&rep, 0.02f, 3), 0.02f);
+  EXPECT_EQ(rep.goal[r].position, before.goal[r].position);
+}
+
+TEST(KeepLegsApart, NeverMovesAPlantedLeg) {
+  // Both feet planted (Supporting and Departing): nothing may move; the gap
+  // is reported as it is.
+  CrossedLegs legs(FootPhase::kDeparting);
+  LegRepair rep = legs.repaired();
+  const LegRepair before = rep;
+  EXPECT_LT(legs.gap(&rep, 0.02f, 3), 0.0f);
+  for (int s = 0; s < kSideCount; ++s) {
+    EXPECT_EQ(rep.goal[s].position, before.goal[s].position);
+    EXPECT_EQ(rep.leg[s].ankle, before.leg[s].ankle);
+  }
+}
+
+TEST(KeepLegsApart, ALandingFootGivesWayToAPlantedOne) {
+  CrossedLegs legs(FootPhase::kLanding);
+  legs.in[static_cast<int>(Side::kRight)].phase.progress = 0.5f;
+  LegRepair rep = legs.repaired();
+  LegRepair probe = rep;
+  ASSERT_LT(legs.gap(&probe, 0.0f, 0), 0.0f);
+  EXPECT_GE(legs.gap(&rep, 0.01f, 3), 0.0f);
+}
+
+}  // namespace
+}  // namespace gait
