@@ -66,4 +66,7 @@ for entry in "${clips[@]}"; do
     echo
   } >> "$p"
 done
+# The pictures of docs/concepts.md: phases, deformations, foot repair.
+echo "== concept figures" >&2
+"$gait" figures --builtin --out docs/images/concepts/builtin > /dev/null
 echo "wrote $q and $p" >&2

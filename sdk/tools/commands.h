@@ -12,5 +12,6 @@ void add_bake(CLI::App& app, int* exit_code);
 void add_follow(CLI::App& app, int* exit_code);
 void add_suite(CLI::App& app, int* exit_code);
 void add_demo(CLI::App& app, int* exit_code);
+void add_figures(CLI::App& app, int* exit_code);
 
 }  // namespace gait::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   gait::cli::add_follow(app, &exit_code);
   gait::cli::add_suite(app, &exit_code);
   gait::cli::add_demo(app, &exit_code);
+  gait::cli::add_figures(app, &exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

@@ -3,6 +3,7 @@
 // build/default/bench/gait_bench.json.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -18,8 +19,11 @@ namespace gait {
 namespace {
 
 // The built-in walker, with extra joints (a chain under the head) to reach
-// a given skeleton size; they ride along in every sampling and FK step.
-Cycle walker_cycle(int joints) {
+// a given skeleton size; they ride along in every FK step. They hold their
+// rest pose, so the controller samples them once (a joint whose local is the
+// same in every frame); with `animate_extras` each sways a little every frame
+// and is sampled every tick like the walker's own joints.
+Cycle walker_cycle(int joints, bool animate_extras = false) {
   Character ch = builtin_character();
   const int base = ch.skeleton.joint_count();
   const int head = ch.skeleton.find("Head") >= 0 ? ch.skeleton.find("Head") : 0;
@@ -38,7 +42,13 @@ Cycle walker_cycle(int joints) {
     for (int f = 0; f < ch.clip.frame_count; ++f) {
       auto fr = ch.clip.frame(f);
       c.locals.insert(c.locals.end(), fr.begin(), fr.end());
-      for (int k = base; k < joints; ++k) c.locals.push_back(ch.skeleton.rest[k]);
+      for (int k = base; k < joints; ++k) {
+        Transform t = ch.skeleton.rest[k];
+        if (animate_extras)
+          t.rotation = glm::angleAxis(
+              0.1f * std::sin(6.2831853f * f / ch.clip.frame_count + 0.5f * k), Vec3(1, 0, 0));
+        c.locals.push_back(t);
+      }
     }
     ch.clip = c;
   }
@@ -106,6 +116,22 @@ void BM_ControllerTick(benchmark::State& state) {
   state.counters["joints"] = static_cast<double>(ctl->joint_count());
 }
 BENCHMARK(BM_ControllerTick)->Arg(30)->Arg(65);
+
+// The same tick with every extra joint animated (none is sampled only once).
+void BM_ControllerTickAnimated(benchmark::State& state) {
+  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30, true));
+  static std::shared_ptr<const ParamIndex> idx65 = index_for(walker_cycle(65, true));
+  auto idx = state.range(0) == 30 ? idx30 : idx65;
+  auto ctl = std::move(Controller::create(idx).value());
+  float t = 0.0f;
+  for (auto _ : state) {
+    t += 1.0f / 60.0f;
+    const Vec2 v(std::sin(0.3f * t), std::cos(0.3f * t));
+    benchmark::DoNotOptimize(ctl->tick(1.0f / 60.0f, 1.1f * v, std::atan2(v.x, v.y)));
+  }
+  state.counters["joints"] = static_cast<double>(ctl->joint_count());
+}
+BENCHMARK(BM_ControllerTickAnimated)->Arg(30)->Arg(65);
 
 void BM_ControllerBatch(benchmark::State& state) {
   static std::shared_ptr<const ParamIndex> idx = index_for(cycle30());

@@ -759,6 +759,10 @@ Section findings_section(const Bytes& frozen) {
       "FuzzRegressionAsset.BoxWhoseGridCountWrapsToZeroIn64Bits", [&](Bytes& b) {
         for (int a = 0; a < 4; ++a) put_u32(b, l.box + 12 * a + 8, 65536);
       });
+  row("settings foot_radius = 1.1e36 (of the leg length); was: infinite IK residual (the run-time "
+      "leg clearance pushed the foot to infinity)",
+      "FuzzRegressionAsset.AbsurdCapsuleRadius",
+      [&](Bytes& b) { put_f32(b, l.box - 4 * 9 + 4 * 6, 1.1433e36f); });
   row("fps = 1.5e20; was: the first tick never returned (libFuzzer timeout in "
       "`advance_path()`)",
       "FuzzRegressionAsset.AbsurdFrameRate", [&](Bytes& b) { put_f32(b, l.fps, 1.4979e20f); });

@@ -163,6 +163,18 @@ size_t box_offset(const Bytes& b) {
   return root_offset(b, 0) + 12 * (frames + 1) + 2 * frames + 4 * 9;
 }
 
+// Finding 6 (gait_fuzz_asset: "bad ik residual after create", inf). The
+// settings' foot capsule radius was 1.1e36 (a fraction of the leg length);
+// the run-time clearance between the legs (keep_legs_apart) pushed the
+// swinging foot by the capsules' "overlap" to infinity. Radii are now at
+// most 0.5 of the leg, and a push is at most 10 cm a pass.
+TEST(FuzzRegressionAsset, AbsurdCapsuleRadius) {
+  Bytes b = frozen_bytes();
+  put_f32(b, box_offset(b) - 4 * 9 + 4 * 6, 1.1433e36f);  // settings foot_radius
+  reseal(b);
+  expect_rejected(b, "capsule radii must be at most 0.5 (of the leg length)");
+}
+
 void put_i32(Bytes& b, size_t at, int32_t v) {
   for (int k = 0; k < 4; ++k) b[at + k] = static_cast<uint8_t>(static_cast<uint32_t>(v) >> (8 * k));
 }

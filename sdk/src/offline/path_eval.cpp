@@ -148,6 +148,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   Vec3 support_start[kSideCount];
   FootPhase prev_phase[kSideCount] = {FootPhase::kFlying, FootPhase::kFlying};
   double skate = 0.0, path_err_sum = 0.0, quality_sum = 0.0;
+  double skate_phase[kFootPhaseCount] = {0.0, 0.0, 0.0, 0.0};  // by the foot's phase
   int ik_fail = 0;
   size_t next_speed = 0, next_retarget = 0;
   float t = 0.0f;
@@ -193,17 +194,19 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       const Vec3 pts[2] = {transform_point(root, model[l.foot].translation),
                            transform_point(root, model[tip[s] != kNoJoint ? tip[s] : l.foot].translation)};
       const float base[2] = {base_ankle[s], base_tip[s]};
+      const FootState& f = ctl.foot(static_cast<Side>(s));
       for (int p = 0; p < 2; ++p) {
         const float h = pts[p].y - base[p];
         m.ground_penetration_m = std::max(m.ground_penetration_m, -h);
         if (tick > 0 && h < kSkateHeight) {
           const Vec3 d = pts[p] - prev_pts[s][p];
           const float v = std::hypot(d.x, d.z) / o.dt;
-          skate += v * (2.0f - std::exp2(std::max(h, 0.0f) / kSkateHeight)) * o.dt;
+          const float sk = v * (2.0f - std::exp2(std::max(h, 0.0f) / kSkateHeight)) * o.dt;
+          skate += sk;
+          skate_phase[static_cast<int>(f.phase)] += sk;
         }
         prev_pts[s][p] = pts[p];
       }
-      const FootState& f = ctl.foot(static_cast<Side>(s));
       if (f.phase == FootPhase::kSupporting) {
         if (prev_phase[s] != FootPhase::kSupporting) support_start[s] = pts[0];
         m.planted_drift_mm = std::max(m.planted_drift_mm, 1000.0f * glm::length(pts[0] - support_start[s]));
@@ -269,6 +272,16 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   m.final_error_m = glm::length(ctl.position() - reference.back());
   m.arrived = m.arrived && m.final_error_m <= 0.15f;
   m.foot_skate_cm_s = m.ticks ? static_cast<float>(100.0 * skate / (m.ticks * o.dt)) : 0.0f;
+  for (int ph = 0; ph < kFootPhaseCount; ++ph)
+    m.foot_skate_phase_cm_s[ph] =
+        m.ticks ? static_cast<float>(100.0 * skate_phase[ph] / (m.ticks * o.dt)) : 0.0f;
+  m.foot_skate_stance_cm_s =
+      m.ticks ? static_cast<float>(100.0 *
+                                   (skate_phase[static_cast<int>(FootPhase::kLanding)] +
+                                    skate_phase[static_cast<int>(FootPhase::kSupporting)] +
+                                    skate_phase[static_cast<int>(FootPhase::kDeparting)]) /
+                                   (m.ticks * o.dt))
+              : 0.0f;
   m.path_error_mean_m = m.ticks ? static_cast<float>(path_err_sum / m.ticks) : 0.0f;
   m.ik_failure_fraction = m.ticks ? static_cast<float>(ik_fail) / (kSideCount * m.ticks) : 0.0f;
   m.pop_ratio = pop / source_pop;
@@ -286,6 +299,13 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["expected_time_s"] = m.expected_time_s;
   j["path_length_m"] = m.path_length_m;
   j["foot_skate_cm_s"] = m.foot_skate_cm_s;
+  j["foot_skate_stance_cm_s"] = m.foot_skate_stance_cm_s;
+  {
+    nlohmann::ordered_json by_phase;
+    for (int ph = 0; ph < kFootPhaseCount; ++ph)
+      by_phase[foot_phase_name(static_cast<FootPhase>(ph))] = m.foot_skate_phase_cm_s[ph];
+    j["foot_skate_by_phase_cm_s"] = by_phase;
+  }
   j["planted_drift_mm"] = m.planted_drift_mm;
   j["path_error_mean_m"] = m.path_error_mean_m;
   j["path_error_max_m"] = m.path_error_max_m;

@@ -10,22 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-// The stb headers are single-file libraries; their implementations are
-// compiled here with static linkage so they cannot clash with another copy
-// (tinygltf carries its own stb_image_write).
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#endif
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb/stb_image_write.h>
-#include <stb/stb_easy_font.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "canvas.h"
 
 namespace gait {
 
@@ -366,9 +351,9 @@ Status check_quality_grid(const ParamBox& box, std::span<const QualitySample> sa
 
 namespace {
 
-struct Rgb {
-  uint8_t r, g, b;
-};
+using raster::Canvas;
+using raster::kTextHeight;
+using raster::Rgb;
 
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kBlack{0, 0, 0};
@@ -384,8 +369,6 @@ constexpr Rgb kReasonColor[kDiscardReasonCount] = {
 };
 constexpr Rgb kUnknownReason{150, 150, 150};
 
-constexpr int kTextScale = 2;       // stb_easy_font pixels are tiny; x2 is legible
-constexpr int kTextHeight = 7 * kTextScale;  // cap height of one line (pixels)
 constexpr int kMargin = 16;
 
 Rgb lerp(Rgb a, Rgb b, float t) {
@@ -401,72 +384,6 @@ Rgb cell_color(const QualitySample& s) {
   if (!reason_in_range(s.reason)) return kUnknownReason;
   return kReasonColor[static_cast<int>(s.reason)];
 }
-
-class Canvas {
- public:
-  Canvas(int w, int h) : w_(w), h_(h), rgb_(static_cast<size_t>(w) * h * 3, 255) {}
-
-  void fill(int x0, int y0, int x1, int y1, Rgb c) {  // [x0, x1) x [y0, y1)
-    x0 = std::max(x0, 0);
-    y0 = std::max(y0, 0);
-    x1 = std::min(x1, w_);
-    y1 = std::min(y1, h_);
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        uint8_t* p = &rgb_[(static_cast<size_t>(y) * w_ + x) * 3];
-        p[0] = c.r;
-        p[1] = c.g;
-        p[2] = c.b;
-      }
-  }
-  void frame(int x0, int y0, int x1, int y1, int thickness, Rgb c) {
-    fill(x0, y0, x1, y0 + thickness, c);
-    fill(x0, y1 - thickness, x1, y1, c);
-    fill(x0, y0, x0 + thickness, y1, c);
-    fill(x1 - thickness, y0, x1, y1, c);
-  }
-  // Text with its top-left at (x, y).
-  void text(int x, int y, const std::string& s, Rgb c) {
-    std::string ascii = sanitize(s);
-    // 64 bytes per quad; '8' alone takes 7 quads, so allow 16 per character
-    // (stb_easy_font truncates silently when the buffer is short).
-    std::vector<char> quads(ascii.size() * 16 * 64 + 64);
-    const int n = stb_easy_font_print(0.0f, 0.0f, ascii.data(), nullptr, quads.data(),
-                                      static_cast<int>(quads.size()));
-    // Each quad: 4 vertices of (x, y, z float, rgba8) = 16 bytes.
-    for (int q = 0; q < n; ++q) {
-      float vx[4], vy[4];
-      for (int v = 0; v < 4; ++v) {
-        const char* p = quads.data() + (q * 4 + v) * 16;
-        std::memcpy(&vx[v], p, sizeof(float));
-        std::memcpy(&vy[v], p + 4, sizeof(float));
-      }
-      const float minx = *std::min_element(vx, vx + 4), maxx = *std::max_element(vx, vx + 4);
-      const float miny = *std::min_element(vy, vy + 4), maxy = *std::max_element(vy, vy + 4);
-      fill(x + static_cast<int>(std::lround(minx * kTextScale)),
-           y + static_cast<int>(std::lround(miny * kTextScale)),
-           x + static_cast<int>(std::lround(maxx * kTextScale)),
-           y + static_cast<int>(std::lround(maxy * kTextScale)), c);
-    }
-  }
-  static int text_width(const std::string& s) {
-    std::string ascii = sanitize(s);
-    return stb_easy_font_width(ascii.data()) * kTextScale;
-  }
-
-  std::vector<uint8_t> release() { return std::move(rgb_); }
-
- private:
-  // stb_easy_font covers printable ASCII only.
-  static std::string sanitize(const std::string& s) {
-    std::string out = s;
-    for (char& ch : out)
-      if (static_cast<unsigned char>(ch) < 32 || static_cast<unsigned char>(ch) > 126) ch = '?';
-    return out;
-  }
-  int w_, h_;
-  std::vector<uint8_t> rgb_;
-};
 
 // The ticks to label: every k-th value counted from the neutral one, so the
 // neutral value always carries a label; k keeps labels from overlapping.
@@ -627,12 +544,6 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
   return m;
 }
 
-void append_bytes(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<uint8_t>*>(context);
-  const auto* bytes = static_cast<const uint8_t*>(data);
-  out->insert(out->end(), bytes, bytes + size);
-}
-
 }  // namespace
 
 std::vector<MapImage> render_quality_maps(const ParamBox& box,
@@ -651,30 +562,12 @@ std::vector<MapImage> render_quality_maps(const ParamBox& box,
 Status write_quality_maps(const ParamBox& box, std::span<const QualitySample> samples,
                           const std::string& directory, std::vector<std::string>* written) {
   GAIT_RETURN_IF_ERROR(check_quality_grid(box, samples));
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path dir(directory);
-  if (directory.empty())
-    return {StatusCode::kInvalidArgument, "quality maps: expected a directory, got an empty path"};
-  if (!fs::is_directory(dir, ec)) {
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-      return {StatusCode::kIoError, "quality maps: cannot create directory '" + directory +
-                                        "': " + (ec ? ec.message() : "not a directory")};
-  }
+  GAIT_RETURN_IF_ERROR(raster::ensure_directory(directory, "quality maps"));
+  const std::filesystem::path dir(directory);
   for (const MapImage& m : render_quality_maps(box, samples)) {
-    std::vector<uint8_t> png;
-    if (!stbi_write_png_to_func(append_bytes, &png, m.width, m.height, 3, m.rgb.data(),
-                                m.width * 3))
-      return {StatusCode::kInternal, "quality maps: PNG encoding failed for " + m.name};
-    const fs::path path = dir / (m.name + ".png");
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (f) f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    if (f) f.close();
-    if (!f)
-      return {StatusCode::kIoError,
-              "quality maps: cannot write '" + path.string() + "': " + std::strerror(errno)};
-    if (written) written->push_back(path.string());
+    const std::string path = (dir / (m.name + ".png")).string();
+    GAIT_RETURN_IF_ERROR(raster::write_png(path, m.width, m.height, m.rgb, "quality maps", m.name));
+    if (written) written->push_back(path);
   }
   return Status::Ok();
 }

@@ -2,14 +2,109 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <numbers>
 
 #include "gait/core/fk.h"
+
+// GAIT_NO_SIMD builds the scalar code instead (it gives the same bits).
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(GAIT_NO_SIMD)
+#include <emmintrin.h>
+#define GAIT_CONTROLLER_SSE2 1
+#endif
 
 namespace gait {
 namespace {
 
+#ifdef GAIT_CONTROLLER_SSE2
+// The sampling + FK pass of compute_pose() in SSE: one transform's
+// quaternion (x, y, z, w) or vector (x, y, z, -) per register. Each lane does
+// exactly the float operations of the scalar GLM code, in the same order, so
+// the results are bit-identical to it (a - b is a + -b in IEEE arithmetic);
+// only the work is done four lanes at a time.
+static_assert(sizeof(Transform) == 10 * sizeof(float) && offsetof(Transform, rotation) == 12 &&
+                  offsetof(Transform, scale) == 28,
+              "Transform is translation, rotation (x, y, z, w), scale as 10 floats");
+static_assert(sizeof(Quat) == 4 * sizeof(float), "Quat is x, y, z, w");
+
+template <int i0, int i1, int i2, int i3>
+inline __m128 lanes(__m128 v) {  // (v[i0], v[i1], v[i2], v[i3])
+  return _mm_shuffle_ps(v, v, _MM_SHUFFLE(i3, i2, i1, i0));
+}
+
+// glm::dot of quaternions, (w*w' + x*x') + (y*y' + z*z'), in lane 0.
+inline __m128 quat_dot(__m128 a, __m128 b) {
+  const __m128 m = _mm_mul_ps(a, b);
+  const __m128 s = _mm_add_ps(m, lanes<3, 2, 1, 0>(m));
+  return _mm_add_ss(s, lanes<1, 1, 1, 1>(s));
+}
+
+// glm::normalize of a quaternion.
+inline __m128 quat_normalize(__m128 q) {
+  const __m128 len = _mm_sqrt_ss(quat_dot(q, q));
+  if (_mm_cvtss_f32(len) <= 0.0f) return _mm_setr_ps(0.0f, 0.0f, 0.0f, 1.0f);
+  return _mm_mul_ps(q, lanes<0, 0, 0, 0>(_mm_div_ss(_mm_set_ss(1.0f), len)));
+}
+
+// gait::nlerp: shortest arc, then glm::normalize.
+inline __m128 quat_nlerp(__m128 a, __m128 b, __m128 t) {
+  const __m128 flip = _mm_and_ps(lanes<0, 0, 0, 0>(_mm_cmplt_ss(quat_dot(a, b), _mm_setzero_ps())),
+                                 _mm_set1_ps(-0.0f));
+  b = _mm_xor_ps(b, flip);
+  return quat_normalize(_mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), t)));
+}
+
+inline __m128 quat_conjugate(__m128 q) {
+  return _mm_xor_ps(q, _mm_setr_ps(-0.0f, -0.0f, -0.0f, 0.0f));
+}
+
+// glm's quaternion product p * q.
+inline __m128 quat_mul(__m128 p, __m128 q) {
+  const __m128 neg_w = _mm_setr_ps(0.0f, 0.0f, 0.0f, -0.0f);
+  const __m128 neg = _mm_set1_ps(-0.0f);
+  __m128 r = _mm_mul_ps(lanes<3, 3, 3, 3>(p), q);
+  r = _mm_add_ps(r, _mm_xor_ps(_mm_mul_ps(lanes<0, 1, 2, 0>(p), lanes<3, 3, 3, 0>(q)), neg_w));
+  r = _mm_add_ps(r, _mm_xor_ps(_mm_mul_ps(lanes<1, 2, 0, 1>(p), lanes<2, 0, 1, 1>(q)), neg_w));
+  r = _mm_add_ps(r, _mm_xor_ps(_mm_mul_ps(lanes<2, 0, 1, 2>(p), lanes<1, 2, 0, 2>(q)), neg));
+  return r;
+}
+
+// glm's q * v: v + ((uv * w) + uuv) * 2 with uv = cross(q.xyz, v) and
+// uuv = cross(q.xyz, uv). glm::cross(a, b).x is a.y * b.z - b.y * a.z, and so
+// on; c = a * b.yzx - a.yzx * b holds the same differences in lanes
+// (z, x, y), so cross(a, b) = c.yzx and cross(a, b).yzx = c.zxy.
+inline __m128 quat_rotate(__m128 q, __m128 v) {
+  const __m128 q_yzx = lanes<1, 2, 0, 3>(q);
+  const __m128 c1 = _mm_sub_ps(_mm_mul_ps(q, lanes<1, 2, 0, 3>(v)), _mm_mul_ps(q_yzx, v));
+  const __m128 uv = lanes<1, 2, 0, 3>(c1);
+  const __m128 c2 = _mm_sub_ps(_mm_mul_ps(q, lanes<2, 0, 1, 3>(c1)), _mm_mul_ps(q_yzx, uv));
+  const __m128 uuv = lanes<1, 2, 0, 3>(c2);
+  return _mm_add_ps(v, _mm_mul_ps(_mm_add_ps(_mm_mul_ps(uv, lanes<3, 3, 3, 3>(q)), uuv),
+                                  _mm_set1_ps(2.0f)));
+}
+
+// Stores translation and rotation of `out` (its scale is left alone).
+inline void store_tr(Transform& out, __m128 t, __m128 r) {
+  float* f = &out.translation.x;
+  _mm_storeu_ps(f, t);      // lane 3 lands on rotation.x ...
+  _mm_storeu_ps(f + 3, r);  // ... which this overwrites
+}
+#endif
+
+// std::fmod(u, n) for n > 0, bit-identical (fmod is exact, and so is u - n
+// for u in [n, 2n)), without the library call for the phases a tick passes:
+// already in (-n, n), or at most one cycle ahead.
+float fmod_frames(float u, float n) {
+  if (std::abs(u) < n) return u;
+  if (u >= n && u < 2.0f * n) return u - n;
+  return std::fmod(u, n);
+}
+
 float circular_span(float from, float to, float n) {
-  float d = std::fmod(to - from, n);
+  float d = fmod_frames(to - from, n);
   if (d < 0.0f) d += n;
   return d;
 }
@@ -20,6 +115,105 @@ float approach(float value, float target, float alpha, float max_step) {
 }
 
 bool finite2(const Vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+// True when keep_legs_apart() would find no capsule of the swinging leg
+// closer than `clearance` to one of the other leg, so that it would leave
+// `rep` as it is. Its capsules are (hip, knee), (knee, ankle), (ankle, tip)
+// of each leg as solved. Two lower bounds of the distance of two segments
+// settle most pairs: the gap of their bounding boxes, and the distance of
+// their lines (|(a0 - b0) . n| for n normal to both, when they are not near
+// parallel); with a margin far above their rounding (1e-4 m against ~1e-6 m)
+// for legs a metre from the origin. A pair they do not settle gets the
+// closest-point test keep_legs_apart() itself makes, on the same floats, so
+// the answer is the one it would reach.
+bool legs_clear(const LegPose fk[kSideCount], const LegRepair& rep,
+                const float radii[kSideCount][3], int swing, float clearance) {
+  constexpr float kMargin = 1e-4f;  // m
+  // Segment i of leg s is points[s][i] -> points[s][i + 1]. (Read in place:
+  // copies of the points would be stored and reloaded in pieces.)
+  const Vec3* points[kSideCount][4];
+  for (int s = 0; s < kSideCount; ++s) {
+    points[s][0] = &fk[s].upper.translation;
+    points[s][1] = &rep.leg[s].knee;
+    points[s][2] = &rep.leg[s].ankle;
+    points[s][3] = &rep.leg[s].tip;
+  }
+  const int other = 1 - swing;
+  const Vec3* const* sw = points[swing];
+  const Vec3* const* ot = points[other];
+  // The pairs their boxes do not settle, one bit per (x, y) at 3 * x + y.
+  unsigned open = 0;
+#ifdef GAIT_CONTROLLER_SSE2
+  {
+    // One swinging segment against the other leg's three at once (lane y is
+    // segment y; lane 3 is unused).
+    auto lo = [&](int c) {
+      return _mm_setr_ps(std::min((*ot[0])[c], (*ot[1])[c]), std::min((*ot[1])[c], (*ot[2])[c]),
+                         std::min((*ot[2])[c], (*ot[3])[c]), 0.0f);
+    };
+    auto hi = [&](int c) {
+      return _mm_setr_ps(std::max((*ot[0])[c], (*ot[1])[c]), std::max((*ot[1])[c], (*ot[2])[c]),
+                         std::max((*ot[2])[c], (*ot[3])[c]), 0.0f);
+    };
+    const __m128 o_lo[3] = {lo(0), lo(1), lo(2)};
+    const __m128 o_hi[3] = {hi(0), hi(1), hi(2)};
+    const __m128 r_other = _mm_setr_ps(radii[other][0], radii[other][1], radii[other][2], 0.0f);
+    const __m128 zero = _mm_setzero_ps();
+    for (int x = 0; x < 3; ++x) {
+      const Vec3& a0 = *sw[x];
+      const Vec3& a1 = *sw[x + 1];
+      __m128 g2 = zero;
+      for (int c = 0; c < 3; ++c) {
+        const __m128 a_lo = _mm_set1_ps(std::min(a0[c], a1[c]));
+        const __m128 a_hi = _mm_set1_ps(std::max(a0[c], a1[c]));
+        const __m128 g = _mm_max_ps(
+            _mm_max_ps(_mm_sub_ps(o_lo[c], a_hi), _mm_sub_ps(a_lo, o_hi[c])), zero);
+        g2 = _mm_add_ps(g2, _mm_mul_ps(g, g));
+      }
+      const __m128 need =
+          _mm_add_ps(_mm_set1_ps(clearance + radii[swing][x] + kMargin), r_other);
+      const int settled = _mm_movemask_ps(_mm_cmpge_ps(g2, _mm_mul_ps(need, need)));
+      open |= static_cast<unsigned>(~settled & 7) << (3 * x);
+    }
+  }
+#else
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      const float need = clearance + radii[swing][x] + kMargin + radii[other][y];
+      float g2 = 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        const float a_lo = std::min((*sw[x])[c], (*sw[x + 1])[c]);
+        const float a_hi = std::max((*sw[x])[c], (*sw[x + 1])[c]);
+        const float b_lo = std::min((*ot[y])[c], (*ot[y + 1])[c]);
+        const float b_hi = std::max((*ot[y])[c], (*ot[y + 1])[c]);
+        const float g = std::max(std::max(b_lo - a_hi, a_lo - b_hi), 0.0f);
+        g2 += g * g;
+      }
+      if (!(g2 >= need * need)) open |= 1u << (3 * x + y);
+    }
+  }
+#endif
+  for (int pair = 0; pair < 9; ++pair) {
+    if (!(open >> pair & 1u)) continue;
+    const int x = pair / 3, y = pair % 3;
+    const Vec3& a0 = *sw[x];
+    const Vec3& a1 = *sw[x + 1];
+    const Vec3& b0 = *ot[y];
+    const Vec3& b1 = *ot[y + 1];
+    const float rx = radii[swing][x], ry = radii[other][y];
+    const float need = clearance + rx + kMargin + ry;
+    const Vec3 d1 = a1 - a0, d2 = b1 - b0;
+    const Vec3 n = glm::cross(d1, d2);
+    const float n2 = glm::dot(n, n);
+    if (n2 > 1e-4f * glm::dot(d1, d1) * glm::dot(d2, d2)) {  // > ~0.6 degrees from parallel
+      const float w = glm::dot(a0 - b0, n);
+      if (w * w >= need * need * n2) continue;
+    }
+    const SegmentClosestPoints cp = closest_points_on_segments(a0, a1, b0, b1);
+    if (std::sqrt(cp.distance_squared) - rx - ry < clearance) return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -48,6 +242,9 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   c->settings_ = s;
   const Cycle& cy = c->asset_->cycle();
   c->v0_ = cy.cycle_length() / cy.duration();
+  // As ParamIndex computes it.
+  c->facing_period_ =
+      static_cast<float>(2.0 * std::numbers::pi / c->index_->options().facing_unit);
   // Where to stand: the middle of each double-support interval (both feet
   // down); a clip without double support stands where a foot lands.
   const int n = cy.frame_count;
@@ -69,7 +266,42 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   } else if (found == 1) {
     c->stand_frames_[1] = c->stand_frames_[0];
   }
+  c->unit_scale_ = std::all_of(cy.locals.begin(), cy.locals.end(),
+                               [](const Transform& t) { return t.scale == Vec3(1.0f); });
   c->local_.resize(cy.joint_count());
+  if (cy.joint_count() > kStackJoints)
+    c->fk_scratch_.resize(16 * static_cast<size_t>(cy.joint_count()));
+  // Joints whose local transform is the same (bit for bit) in every frame
+  // are sampled once here: lerp(a, a, t) does not depend on t. Not the roots
+  // (the pelvis drop lowers them) nor the solved leg joints (IK rewrites
+  // them), whose locals change after sampling.
+  c->animated_.assign(cy.joint_count(), 1);
+  for (int k = 0; k < cy.joint_count(); ++k) {
+    if (cy.skeleton.parents[k] == kNoJoint) continue;
+    bool solved = false;
+    for (const LegJoints& l : cy.legs.legs) solved |= k == l.upper || k == l.lower || k == l.foot;
+    if (solved) continue;
+    const Transform& first = cy.frame(0)[k];
+    bool constant = true;
+    for (int f = 1; f < n && constant; ++f)
+      constant = std::memcmp(&cy.frame(f)[k], &first, sizeof(Transform)) == 0;
+    if (!constant) continue;
+    c->animated_[k] = 0;
+    c->local_[k] = lerp(first, first, 0.0f);
+  }
+  // The leg chains may be refreshed in step when neither holds a joint of
+  // the other or its parent.
+  {
+    const auto left = c->asset_->leg_chain(Side::kLeft);
+    const auto right = c->asset_->leg_chain(Side::kRight);
+    auto touches = [&](std::span<const int> a, std::span<const int> b) {
+      for (int x : a)
+        for (int y : b)
+          if (x == y || cy.skeleton.parents[x] == y) return true;
+      return false;
+    };
+    c->legs_interleave_ = !touches(left, right) && !touches(right, left);
+  }
   c->model_.resize(cy.joint_count());
   c->reset();
   return c;
@@ -124,15 +356,18 @@ float Controller::next_stand_frame(float u) const {
 
 FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParams& p,
                                 float u) const {
+  return fk_lock_at(s, ::gait::root_transform(asset_->cycle(), p, path, u), u);
+}
+
+FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
   const Cycle& c = asset_->cycle();
   const int n = c.frame_count;
-  float w = std::fmod(u, static_cast<float>(n));
+  float w = fmod_frames(u, static_cast<float>(n));
   if (w < 0.0f) w += n;
   const int i0 = std::min(static_cast<int>(w), n - 1);
   const int i1 = (i0 + 1) % n;
   const int foot = c.legs.leg(s).foot;
   const Transform m = lerp(asset_->model(i0)[foot], asset_->model(i1)[foot], w - i0);
-  const Transform root = ::gait::root_transform(c, p, path, u);
   return {transform_point(root, m.translation), glm::normalize(root.rotation * m.rotation),
           m.rotation};
 }
@@ -172,7 +407,7 @@ void Controller::update_target(Vec2 velocity, float heading) {
   for (int tries = 0; tries < kFacingRetries; ++tries) {
     const float f = facing * std::ldexp(1.0f, -tries);
     Solved c;
-    if (!solve_target(speed, turn_rate, f, &c)) break;  // no sample
+    if (!solve_target(speed, turn_rate, f, tries, &c)) break;  // no sample
     const float es = (c.speed - speed) / units.speed_unit;
     const float et = (c.turn_rate - turn_rate) / units.turn_rate_unit;
     const float ef = wrap_angle(c.params.facing - facing) / (4.0f * units.facing_unit);
@@ -188,15 +423,65 @@ void Controller::update_target(Vec2 velocity, float heading) {
   quality_ = best.quality;
 }
 
-bool Controller::solve_target(float speed, float turn_rate, float facing, Solved* out) const {
+int Controller::find_sample(const Outcome& want, int slot) {
+  // ParamIndex::find() is the best (lowest score; ties to the nearer, then
+  // the lower sample) of the k nearest samples (param_index.h). Moving the
+  // query by d (key units) changes every distance and score by at most d,
+  // so the answer stays while d is under half the lead of the best score
+  // over the second best among the k, and over the (k+1)-th nearest
+  // distance, the least score a sample from outside the k can reach (scores
+  // are distance + a term >= 0). The controller asks again every
+  // requery_interval with a desired outcome that has barely moved; inside
+  // that margin the search is skipped.
+  float key[4];
+  index_->key_of(want, key);
+  QueryCache& qc = query_cache_[slot];
+  if (qc.sample >= 0) {
+    const float d0 = key[0] - qc.key[0], d1 = key[1] - qc.key[1], d2 = key[2] - qc.key[2];
+    float d3 = std::abs(key[3] - qc.key[3]);
+    d3 = std::min(d3, std::abs(facing_period_ - d3));
+    if (d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3 < qc.margin2) {
+      return qc.sample;
+    }
+  }
+  const int k = index_->options().k;
+  ParamMatch near[ParamIndex::kMaxNeighbours + 1];
+  int count = 0;
+  const std::span<ParamMatch> out(near, static_cast<size_t>(k) + 1);
+  if (!index_->nearest({want}, out, &count).ok() || count == 0) return -1;
+  const int n = std::min(count, k);
+  int b = 0;
+  for (int i = 1; i < n; ++i) {
+    const ParamMatch& m = near[i];
+    const ParamMatch& best = near[b];
+    if (m.score < best.score ||
+        (m.score == best.score &&
+         (m.distance < best.distance || (m.distance == best.distance && m.sample < best.sample))))
+      b = i;
+  }
+  float lead = count > k ? near[k].distance : std::numeric_limits<float>::infinity();
+  for (int i = 0; i < n; ++i)
+    if (i != b) lead = std::min(lead, near[i].score);
+  // Half the lead, less a margin for the rounding of distances (~1e-7 of
+  // their size) and of the key difference.
+  float extent = std::abs(near[b].score) + std::abs(lead);
+  for (float c : key) extent = std::max(extent, std::abs(c));
+  const float margin = 0.5f * (lead - near[b].score) - 1e-4f * (1.0f + extent);
+  qc.sample = near[b].sample;
+  std::copy(key, key + 4, qc.key);
+  qc.margin2 = margin > 0.0f && std::isfinite(margin) ? margin * margin : -1.0f;
+  return near[b].sample;
+}
+
+bool Controller::solve_target(float speed, float turn_rate, float facing, int slot, Solved* out) {
   Outcome want;
   want.speed_along = speed * std::cos(facing);
   want.speed_across = -speed * std::sin(facing);
   want.turn_rate = turn_rate;
   want.facing_offset = facing;
-  ParamMatch m;
-  if (!index_->find({want}, &m).ok() || m.sample < 0) return false;
-  const QualitySample& q = asset_->samples()[m.sample];
+  const int sample = find_sample(want, slot);
+  if (sample < 0) return false;
+  const QualitySample& q = asset_->samples()[sample];
   // The sample anchors a neighbourhood the bake found valid: between it and
   // a grid neighbour that is valid too, solve for the parameters that give
   // the desired motion exactly; toward an invalid (or unknown) neighbour,
@@ -213,8 +498,8 @@ bool Controller::solve_target(float speed, float turn_rate, float facing, Solved
   // may claim more, or more than int, points (fuzz finding, regression_test).
   const double grid =
       1.0 * box.turn.count * box.stride.count * box.facing.count * box.cadence.count;
-  if (m.sample < grid && grid <= static_cast<double>(samples.size())) {
-    int idx = m.sample;
+  if (sample < grid && grid <= static_cast<double>(samples.size())) {
+    int idx = sample;
     const int ic = idx % box.cadence.count;
     idx /= box.cadence.count;
     const int ifc = idx % box.facing.count;
@@ -283,7 +568,11 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     update_target(velocity, heading);
   }
   // Smooth and rate-limit toward the target.
-  const float alpha = 1.0f - std::exp(-h / settings_.smoothing_time);
+  if (h != alpha_h_) {  // substeps of a tick, and most ticks, share h
+    alpha_h_ = h;
+    alpha_ = 1.0f - std::exp(-h / settings_.smoothing_time);
+  }
+  const float alpha = alpha_;
   params_.stride = approach(params_.stride, target_.stride, alpha, settings_.stride_rate * h);
   params_.turn = approach(params_.turn, target_.turn, alpha, settings_.turn_rate * h);
   const float df = wrap_angle(target_.facing - params_.facing);
@@ -300,7 +589,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // the stand frame; scale it to the distance left.
     const float left = circular_span(u_, stand_at_, n);
     const RootFrame a = sample_root(c, u_);
-    RootFrame b = sample_root(c, std::fmod(u_ + left, n));
+    RootFrame b = sample_root(c, fmod_frames(u_ + left, n));
     if (u_ + left >= n) {
       b.x += c.root[c.frame_count].x - c.root[0].x;
       b.z += c.root[c.frame_count].z - c.root[0].z;
@@ -320,15 +609,16 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     }
   }
   advance_path(c, params_, u_, u_ + du, &path_);
-  u_ = std::fmod(u_ + du, n);
+  u_ = fmod_frames(u_ + du, n);
   if (state_ == LocomotionState::kStanding) u_ = stand_at_;
   update_locks();
 }
 
 void Controller::update_locks() {
+  phases_u_ = u_;  // compute_pose() reuses the phases while u_ stays
   for (int s = 0; s < kSideCount; ++s) {
     const Side side = static_cast<Side>(s);
-    const PhaseState ph = phase_state(*asset_, side, u_);
+    const PhaseState ph = phases_[s] = phase_state(*asset_, side, u_);
     if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding) {
       locked_[s] = false;
     } else if (!locked_[s]) {
@@ -354,7 +644,9 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
   }
   desired_heading = wrap_angle(desired_heading);
   if (dt > 0.0f) {
-    const int steps = std::max(1, static_cast<int>(std::ceil(dt / settings_.max_substep)));
+    const int steps = dt <= settings_.max_substep  // one substep: skip the ceil
+                          ? 1
+                          : std::max(1, static_cast<int>(std::ceil(dt / settings_.max_substep)));
     const float h = dt / steps;
     for (int i = 0; i < steps; ++i) step(h, desired_velocity, desired_heading);
     r.substeps = steps;
@@ -370,11 +662,87 @@ void Controller::compute_pose() {
   const int i0 = std::min(static_cast<int>(u_), n - 1);
   const int i1 = (i0 + 1) % n;
   const float t = u_ - i0;
-  const auto a = c.frame(i0);
-  const auto b = c.frame(i1);
+  const Transform* a = c.frame(i0).data();
+  const Transform* b = c.frame(i1).data();
+  const int* parents = c.skeleton.parents.data();
   const int j = c.joint_count();
-  for (int k = 0; k < j; ++k) local_[k] = lerp(a[k], b[k], t);
-  local_to_model_unchecked(c.skeleton.parents, local_, model_);
+  const uint8_t* animated = animated_.data();
+  // Scratch for the SSE passes: per joint the model translation and
+  // rotation (8 floats), then per joint the local ones (8 floats). On the
+  // stack (hot in cache for every controller a thread ticks) unless the
+  // skeleton is large.
+  alignas(16) float stack_scratch[16 * kStackJoints];
+  float* scratch = j <= kStackJoints ? stack_scratch : fk_scratch_.data();
+  Transform* local = local_.data();
+  Transform* model = model_.data();
+  // Sampling, then FK (parents come before their children). A joint the
+  // cycle never moves keeps the local sampled in create().
+  if (unit_scale_) {
+    // Every scale of the cycle is exactly 1, so skipping the scale terms
+    // changes no bit of the result (1 * x == x, 1 + 0 * t == 1); the scales
+    // of local_ and model_ stay at 1.
+#ifdef GAIT_CONTROLLER_SSE2
+    // Both passes read what they wrote from `scratch`, in whole registers,
+    // not from local_ or model_, whose overlapping translation/rotation
+    // stores could not be forwarded to the loads. Sampling first leaves the
+    // FK pass the only chain (joint to parent).
+    float* local_s = scratch + 8 * static_cast<size_t>(j);
+    const __m128 vt = _mm_set1_ps(t);
+    for (int k = 0; k < j; ++k) {
+      __m128 lt, lr;
+      if (animated[k]) {
+        const float* fa = &a[k].translation.x;
+        const float* fb = &b[k].translation.x;
+        const __m128 ta = _mm_loadu_ps(fa);
+        lt = _mm_add_ps(ta, _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(fb), ta), vt));
+        lr = quat_nlerp(_mm_loadu_ps(fa + 3), _mm_loadu_ps(fb + 3), vt);
+        store_tr(local[k], lt, lr);
+      } else {
+        lt = _mm_loadu_ps(&local[k].translation.x);
+        lr = _mm_loadu_ps(&local[k].rotation.x);
+      }
+      _mm_storeu_ps(local_s + 8 * k, lt);
+      _mm_storeu_ps(local_s + 8 * k + 4, lr);
+    }
+    for (int k = 0; k < j; ++k) {
+      const __m128 lt = _mm_loadu_ps(local_s + 8 * k);
+      const __m128 lr = _mm_loadu_ps(local_s + 8 * k + 4);
+      const int p = parents[k];
+      __m128 mt = lt, mr = lr;
+      if (p != kNoJoint) {
+        const __m128 pt = _mm_loadu_ps(scratch + 8 * p);
+        const __m128 pr = _mm_loadu_ps(scratch + 8 * p + 4);
+        mt = _mm_add_ps(pt, quat_rotate(pr, lt));
+        mr = quat_mul(pr, lr);
+      }
+      _mm_storeu_ps(scratch + 8 * k, mt);
+      _mm_storeu_ps(scratch + 8 * k + 4, mr);
+      store_tr(model[k], mt, mr);
+    }
+#else
+    for (int k = 0; k < j; ++k) {
+      Transform& l = local[k];
+      if (animated[k]) {
+        l.translation = a[k].translation + (b[k].translation - a[k].translation) * t;
+        l.rotation = nlerp(a[k].rotation, b[k].rotation, t);
+      }
+      const int p = parents[k];
+      if (p == kNoJoint) {
+        model[k] = l;
+      } else {
+        const Transform& m = model[p];
+        model[k].translation = m.translation + m.rotation * l.translation;
+        model[k].rotation = m.rotation * l.rotation;
+      }
+    }
+#endif
+  } else {
+    for (int k = 0; k < j; ++k) {
+      if (animated[k]) local[k] = lerp(a[k], b[k], t);
+      const int p = parents[k];
+      model[k] = p == kNoJoint ? local[k] : model[p] * local[k];
+    }
+  }
   root_ = ::gait::root_transform(c, params_, path_, u_);
   const Transform inv_root = inverse(root_);
 
@@ -388,7 +756,7 @@ void Controller::compute_pose() {
     fk[s].lower = model_[l.lower];
     fk[s].foot = model_[l.foot];
     fk[s].tip = g.tip != kNoJoint ? model_[g.tip].translation : model_[l.foot].translation;
-    in[s].phase = phase_state(*asset_, side, u_);
+    in[s].phase = phases_u_ == u_ ? phases_[s] : phase_state(*asset_, side, u_);
     FootLock lock;
     if (in[s].phase.phase == FootPhase::kLanding) {
       // Predict where the foot will plant: the FK foot at the start of
@@ -399,7 +767,7 @@ void Controller::compute_pose() {
     } else if (locked_[s]) {
       lock = locks_[s];
     } else {
-      lock = fk_lock_at(side, path_, params_, u_);
+      lock = fk_lock_at(side, root_, u_);  // root_ is the root at (path_, u_)
     }
     // Into root space, where the pose lives.
     in[s].lock = {transform_point(inv_root, lock.position),
@@ -436,16 +804,27 @@ void Controller::compute_pose() {
       rep.leg[s].foot_rotation = model_[l.foot].rotation;
     }
   }
-  {
+  // keep_legs_apart() moves only a Flying leg, or a Landing one against a
+  // planted one; with both feet alike (double support) it only measures,
+  // and when no pair of capsules is closer than the clearance it changes
+  // nothing either: skip it then (legs_clear() gives the same answer).
+  auto rank = [&](int s) {
+    const FootPhase ph = in[s].phase.phase;
+    return ph == FootPhase::kFlying ? 2 : ph == FootPhase::kLanding ? 1 : 0;
+  };
+  float radii[kSideCount][3];
+  for (int s = 0; s < kSideCount; ++s) {
+    const LegGeometry& g = asset_->leg(static_cast<Side>(s));
+    radii[s][0] = g.thigh_radius;
+    radii[s][1] = g.shin_radius;
+    radii[s][2] = g.foot_radius;
+  }
+  if (rank(0) == rank(1) ||
+      legs_clear(fk, rep, radii, rank(0) > rank(1) ? 0 : 1, settings_.leg_clearance)) {
+    for (Vec3& p : push_) p = Vec3(0.0f);
+  } else {
     // Keep the swinging leg clear of the planted one through parameter
     // changes (fk[] holds the legs as lowered by the pelvis drop).
-    float radii[kSideCount][3];
-    for (int s = 0; s < kSideCount; ++s) {
-      const LegGeometry& g = asset_->leg(static_cast<Side>(s));
-      radii[s][0] = g.thigh_radius;
-      radii[s][1] = g.shin_radius;
-      radii[s][2] = g.foot_radius;
-    }
     FootTarget before[kSideCount] = {rep.goal[0], rep.goal[1]};
     keep_legs_apart(fk, in, radii, settings_.leg_clearance, 3, set.soft_ik_start,
                     Vec3(0.0f, 0.0f, 1.0f), &rep);
@@ -460,27 +839,91 @@ void Controller::compute_pose() {
       if (c.skeleton.parents[k] == kNoJoint) local_[k].translation.y -= rep.pelvis_drop;
     }
   }
-  // Write the leg rotations as locals and refresh the legs' model space.
+  write_legs(rep.leg, scratch, rep.pelvis_drop > 0.0f ? rep.pelvis_drop : 0.0f);
   for (int s = 0; s < kSideCount; ++s) {
-    const Side side = static_cast<Side>(s);
     const LegJoints& l = c.legs.legs[s];
-    for (int k : asset_->leg_chain(side)) {
-      const int p = c.skeleton.parents[k];
-      const Quat parent_rot = p == kNoJoint ? Quat(1, 0, 0, 0) : model_[p].rotation;
-      if (k == l.upper || k == l.lower || k == l.foot) {
-        const Quat want = k == l.upper   ? rep.leg[s].upper_rotation
-                          : k == l.lower ? rep.leg[s].lower_rotation
-                                         : rep.leg[s].foot_rotation;
-        local_[k].rotation = glm::normalize(glm::conjugate(parent_rot) * want);
-      }
-      model_[k] = p == kNoJoint ? local_[k] : model_[p] * local_[k];
-    }
     FootState& fs = feet_[s];
     fs.phase = in[s].phase.phase;
     fs.locked = locked_[s];
     fs.lock_position = locks_[s].position;
     fs.ankle_position = transform_point(root_, model_[l.foot].translation);
     fs.ik_residual = rep.leg[s].residual;
+  }
+}
+
+void Controller::write_legs(const LegSolve leg[kSideCount], float* scratch, float drop) {
+  // Write the leg rotations as locals and refresh the legs' model space.
+  // The two chains are independent; walked in step, the CPU overlaps them.
+  const Cycle& c = asset_->cycle();
+  const int* parents = c.skeleton.parents.data();
+  const std::span<const int> chain[kSideCount] = {asset_->leg_chain(Side::kLeft),
+                                                 asset_->leg_chain(Side::kRight)};
+  // The model rotation a solved joint is given, or null.
+  auto solved = [&](int s, int k) -> const Quat* {
+    const LegJoints& l = c.legs.legs[s];
+    return k == l.upper   ? &leg[s].upper_rotation
+           : k == l.lower ? &leg[s].lower_rotation
+           : k == l.foot  ? &leg[s].foot_rotation
+                          : nullptr;
+  };
+#ifdef GAIT_CONTROLLER_SSE2
+  if (unit_scale_) {
+    // As below, in SSE (bit-identical; see quat_mul()). Transforms come
+    // from the FK pass's scratch, in whole registers (model_ and local_ were
+    // just written piecewise): the model ones with the pelvis drop applied
+    // here as it was to model_ (y - drop; x - 0 and z - 0 change no bit),
+    // and, for joints after the first of a chain, whose parent is in it, as
+    // this refresh rewrote them.
+    const float* local_s = scratch + 8 * static_cast<size_t>(c.joint_count());
+    const __m128 lowered = _mm_setr_ps(0.0f, drop, 0.0f, 0.0f);
+    auto write = [&](int s, size_t i, int k) {
+      const int p = parents[k];
+      __m128 pt = _mm_setzero_ps(), pr = _mm_setr_ps(0.0f, 0.0f, 0.0f, 1.0f);
+      if (p != kNoJoint) {
+        pt = _mm_loadu_ps(scratch + 8 * static_cast<size_t>(p));
+        pr = _mm_loadu_ps(scratch + 8 * static_cast<size_t>(p) + 4);
+        if (i == 0) pt = _mm_sub_ps(pt, lowered);
+      }
+      __m128 lt = _mm_loadu_ps(local_s + 8 * static_cast<size_t>(k));
+      if (p == kNoJoint) lt = _mm_sub_ps(lt, lowered);  // a root's local was lowered too
+      __m128 lr;
+      if (const Quat* want = solved(s, k)) {
+        lr = quat_normalize(quat_mul(quat_conjugate(pr), _mm_loadu_ps(&want->x)));
+        _mm_storeu_ps(&local_[k].rotation.x, lr);
+      } else {
+        lr = _mm_loadu_ps(local_s + 8 * static_cast<size_t>(k) + 4);
+      }
+      __m128 mt = lt, mr = lr;
+      if (p != kNoJoint) {
+        mt = _mm_add_ps(pt, quat_rotate(pr, lt));
+        mr = quat_mul(pr, lr);
+      }
+      _mm_storeu_ps(scratch + 8 * static_cast<size_t>(k), mt);
+      _mm_storeu_ps(scratch + 8 * static_cast<size_t>(k) + 4, mr);
+      store_tr(model_[k], mt, mr);
+    };
+    if (legs_interleave_) {
+      const size_t len = std::max(chain[0].size(), chain[1].size());
+      for (size_t i = 0; i < len; ++i)
+        for (int s = 0; s < kSideCount; ++s)
+          if (i < chain[s].size()) write(s, i, chain[s][i]);
+    } else {
+      for (int s = 0; s < kSideCount; ++s)
+        for (size_t i = 0; i < chain[s].size(); ++i) write(s, i, chain[s][i]);
+    }
+    return;
+  }
+#endif
+  (void)scratch;
+  (void)drop;
+  for (int s = 0; s < kSideCount; ++s) {
+    for (int k : chain[s]) {
+      const int p = parents[k];
+      const Quat parent_rot = p == kNoJoint ? Quat(1, 0, 0, 0) : model_[p].rotation;
+      if (const Quat* want = solved(s, k))
+        local_[k].rotation = glm::normalize(glm::conjugate(parent_rot) * *want);
+      model_[k] = p == kNoJoint ? local_[k] : model_[p] * local_[k];
+    }
   }
 }
 

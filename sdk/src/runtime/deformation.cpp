@@ -23,6 +23,15 @@ RootFrame sample_root(const Cycle& c, float u) {
 
 namespace {
 
+// std::fmod(u, n) for n > 0, bit-identical (fmod is exact, and so is u - n
+// for u in [n, 2n)), without the library call for the phases the run time
+// passes: already in (-n, n), or at most one cycle ahead.
+float fmod_frames(float u, float n) {
+  if (std::abs(u) < n) return u;
+  if (u >= n && u < 2.0f * n) return u - n;
+  return std::fmod(u, n);
+}
+
 // One step inside a single cycle: 0 <= u0 <= u1 <= N.
 void advance_within(const Cycle& c, const DeformParams& p, float u0, float u1,
                     PathState* path) {
@@ -41,7 +50,8 @@ void advance_path(const Cycle& c, const DeformParams& p, float u0, float u1,
   const float n = static_cast<float>(c.frame_count);
   if (!(u1 > u0)) return;
   // Bring u0 into [0, N).
-  const float base = std::floor(u0 / n) * n;
+  const float q = u0 / n;
+  const float base = q >= 0.0f && q < 1.0f ? 0.0f : std::floor(q) * n;  // = floor(q) * n
   u0 -= base;
   u1 -= base;
   while (u1 > n) {
@@ -56,7 +66,7 @@ void advance_path(const Cycle& c, const DeformParams& p, float u0, float u1,
 Transform root_transform(const Cycle& c, const DeformParams& p, const PathState& path,
                          float u) {
   const float n = static_cast<float>(c.frame_count);
-  u = std::fmod(u, n);
+  u = fmod_frames(u, n);
   if (u < 0.0f) u += n;
   const RootFrame r = sample_root(c, u);
   Transform t;

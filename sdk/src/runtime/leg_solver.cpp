@@ -9,9 +9,23 @@
 namespace gait {
 namespace {
 
-// Fraction of Departing during which the toe stays locked before the foot
-// blends back into the animation.
-constexpr float kDepartHold = 0.5f;
+// Departing (toe-off) shape; see departing_target(). Fractions are of the
+// Departing phase's progress, heights in metres.
+// Over the first kDepartEase the foot eases from the Supporting pose into the
+// animation's heel rise, so the goal leaves the lock with zero velocity.
+constexpr float kDepartEase = 0.25f;
+// The planted toe is released as the animation lifts it: the release starts
+// when the FK toe is kToeLiftStart above the locked toe and is complete
+// kToeLiftSpan higher (a toe joint sits a few cm above the sole, and at the
+// lock the toe may not be fully down yet, so "lifted" is taken with margin).
+constexpr float kToeLiftStart = 0.01f;
+constexpr float kToeLiftSpan = 0.03f;
+// Whatever the toe does, the foot rejoins FK by the end of Departing: the
+// release is forced over progress [kDepartForceFrom, 1]. Later means less
+// skate (the toe is higher when the planted-to-FK gap is crossed) but a
+// faster catch-up of that gap, i.e. larger joint accelerations (pops); 0.7
+// keeps the suite's pops at or below the previous fixed [0.5, 1] blend.
+constexpr float kDepartForceFrom = 0.7f;
 
 float smoothstep(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
@@ -23,6 +37,36 @@ float circular_span(float from, float to, float n) {
   float d = std::fmod(to - from, n);
   if (d < 0.0f) d += n;
   return d;
+}
+
+// Departing: the toe stays where it was planted (horizontally) while the
+// foot turns about it as the animation raises the heel; the toe follows the
+// animation's height. The planted-to-FK offset of the toe is released when
+// the animation lifts the toe (or Departing is nearly over), and the foot's
+// rotation (heel rise, plus the yaw the body turned since the lock) blends
+// into FK over the whole phase, so a turning body pivots the planted foot on
+// its toe instead of sliding it. Every weight is a smoothstep with zero
+// slope at both ends: the goal is continuous in position and velocity with
+// Supporting (p = 0) and with Flying (p = 1, where it is exactly FK).
+FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk_source_rotation,
+                            const FootLock& lock, const Vec3& tip_local) {
+  // The foot's own rotation since the lock (the heel rise), replayed on the
+  // locked foot, eased in from the Supporting pose.
+  const float ease = smoothstep(progress / kDepartEase);
+  const Quat rise = glm::conjugate(lock.source_rotation) * fk_source_rotation;
+  const Quat pivot_rot = nlerp(lock.rotation, glm::normalize(lock.rotation * rise), ease);
+  const Quat rot = nlerp(pivot_rot, fk.rotation, smoothstep(progress));
+  const Vec3 locked_toe = lock.position + lock.rotation * tip_local;
+  const Vec3 fk_toe = fk.position + fk.rotation * tip_local;
+  // The held toe: planted horizontally, at the animation's height.
+  const Vec3 held_toe(locked_toe.x, locked_toe.y + (fk_toe.y - locked_toe.y) * ease,
+                      locked_toe.z);
+  const float lifted =
+      ease * smoothstep((fk_toe.y - locked_toe.y - kToeLiftStart) / kToeLiftSpan);
+  const float forced = smoothstep((progress - kDepartForceFrom) / (1.0f - kDepartForceFrom));
+  const float release = 1.0f - (1.0f - lifted) * (1.0f - forced);
+  const Vec3 toe = held_toe + (fk_toe - held_toe) * release;
+  return {toe - rot * tip_local, rot};
 }
 
 }  // namespace
@@ -74,16 +118,8 @@ FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
       return {fk.position + (lock.position - fk.position) * w,
               nlerp(fk.rotation, lock.rotation, w)};
     }
-    case FootPhase::kDeparting: {
-      // Heel rise: the rotation the foot made since the lock, about the toe.
-      const Quat rise = glm::conjugate(lock.source_rotation) * fk_source_rotation;
-      const Quat pivot_rot = glm::normalize(lock.rotation * rise);
-      const Vec3 toe = lock.position + lock.rotation * tip_local;
-      const Vec3 pivot_pos = toe - pivot_rot * tip_local;
-      // Keep the toe down for most of Departing; rejoin FK as it lifts off.
-      const float w = smoothstep((ph.progress - kDepartHold) / (1.0f - kDepartHold));
-      return {pivot_pos + (fk.position - pivot_pos) * w, nlerp(pivot_rot, fk.rotation, w)};
-    }
+    case FootPhase::kDeparting:
+      return departing_target(ph.progress, fk, fk_source_rotation, lock, tip_local);
   }
   return fk;
 }
@@ -239,8 +275,11 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
       if (!(a > 1e-6f)) break;
       n = apart / a;
     }
+    // At most 10 cm a pass: legs deeper in each other than that are not a
+    // transition to smooth over (and absurd radii from a hostile asset must
+    // not throw the foot to infinity: fuzz finding, regression_test.cpp).
     FootTarget goal = rep->goal[swing];
-    goal.position += n * (clearance - g.separation);
+    goal.position += n * std::min(clearance - g.separation, 0.1f);
     LegSolve solved;
     if (!solve_leg(fk[swing], goal, soft_start, forward, &solved).ok()) break;
     rep->goal[swing] = goal;

@@ -20,6 +20,10 @@ Status validate_settings(const QualitySettings& s) {
               "quality settings must be finite and non-negative"};
   if (s.soft_ik_start <= 0.5f || s.soft_ik_start > 1.0f)
     return {StatusCode::kOutOfRange, "soft_ik_start must be in (0.5, 1]"};
+  // Radii are fractions of the leg length (fuzz finding: a foot radius of
+  // 1e36 threw the run-time clearance push to infinity).
+  if (s.thigh_radius > 0.5f || s.shin_radius > 0.5f || s.foot_radius > 0.5f)
+    return {StatusCode::kOutOfRange, "capsule radii must be at most 0.5 (of the leg length)"};
   return Status::Ok();
 }
 

@@ -83,9 +83,15 @@ inline float yaw_of(const Quat& q) {
 }
 
 // Wraps an angle to (-pi, pi].
+// Angles already in range (nearly all of them, in the run time's hot loops)
+// skip std::fmod, which is exact and so returns them unchanged: the result is
+// bit-identical either way.
 inline float wrap_angle(float a) {
-  a = std::fmod(a + kPi, 2.0f * kPi);
-  if (a <= 0.0f) a += 2.0f * kPi;
+  a += kPi;
+  if (!(a > 0.0f && a < 2.0f * kPi)) {
+    a = std::fmod(a, 2.0f * kPi);
+    if (a <= 0.0f) a += 2.0f * kPi;
+  }
   return a - kPi;
 }
 

@@ -48,6 +48,13 @@ struct FollowMeasures {
   float expected_time_s = 0.0f;   // path length / speed
   float path_length_m = 0.0f;
   float foot_skate_cm_s = 0.0f;   // soft-weighted, per second (H = 3.3 cm)
+  // The same sum split by the phase of the foot the point belongs to (index:
+  // FootPhase; Flying, Landing, Supporting, Departing), each divided by the
+  // whole run's time, so the four add up to foot_skate_cm_s. Flying is the
+  // animation's own swing passing low; the rest is what foot repair controls.
+  float foot_skate_phase_cm_s[kFootPhaseCount] = {0.0f, 0.0f, 0.0f, 0.0f};
+  // Landing + Supporting + Departing: the skate of feet in contact.
+  float foot_skate_stance_cm_s = 0.0f;
   float planted_drift_mm = 0.0f;  // largest ankle motion while Supporting
   float path_error_mean_m = 0.0f;
   float path_error_max_m = 0.0f;

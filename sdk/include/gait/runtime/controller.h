@@ -7,6 +7,8 @@
 // threads. tick() does not allocate.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -131,18 +133,40 @@ class Controller {
     float speed = 0.0f;
     float turn_rate = 0.0f;
   };
-  bool solve_target(float speed, float turn_rate, float facing, Solved* out) const;
   static constexpr int kFacingRetries = 6;
+  // `slot` (< kFacingRetries) picks the cache entry of find_sample().
+  bool solve_target(float speed, float turn_rate, float facing, int slot, Solved* out);
+  // The sample ParamIndex::find() gives for `want`, or -1 if none; reuses
+  // the last answer of `slot` while it provably stays the same.
+  int find_sample(const Outcome& want, int slot);
+  struct QueryCache {
+    float key[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // ParamIndex::key_of() of the query
+    float margin2 = -1.0f;                     // squared key distance it holds for
+    int sample = -1;
+  };
+  QueryCache query_cache_[kFacingRetries];
+  float facing_period_ = 0.0f;  // of the index's key (2 pi / facing_unit)
+
   void update_locks();
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
+  // The same with the root transform at (path, u) already at hand.
+  FootLock fk_lock_at(Side s, const Transform& root, float u) const;
   float next_stand_frame(float u) const;
+  // compute_pose(): the solved leg rotations into local_ and model_, after
+  // the body was lowered by `drop` (m). `scratch`: the SSE pass's model and
+  // local transforms, 8 floats per joint each.
+  void write_legs(const LegSolve leg[kSideCount], float* scratch, float drop);
+  static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
   std::shared_ptr<const ParamIndex> index_;
   const MotionAsset* asset_ = nullptr;
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
   float stand_frames_[2] = {0.0f, 0.0f};
+  bool unit_scale_ = false;  // every local scale of the cycle is exactly 1
+  bool legs_interleave_ = false;  // the leg chains are independent of each other
+  std::vector<uint8_t> animated_;  // per joint: 0 = the same local in every frame
   // State.
   float u_ = 0.0f;
   PathState path_;
@@ -153,15 +177,21 @@ class Controller {
   float stand_at_ = 0.0f;
   bool locked_[kSideCount] = {false, false};
   FootLock locks_[kSideCount];
+  // The feet's phases at u = phases_u_, from update_locks(), for compute_pose().
+  PhaseState phases_[kSideCount];
+  float phases_u_ = -1.0f;
   Vec3 push_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};  // keep_legs_apart's, world (last pose)
   Outcome last_query_{};  // turn rate and facing offset of the last query
   float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};
   bool has_stop_target_ = false;
   float since_query_ = 1e9f;
+  float alpha_h_ = -1.0f;  // step(): the smoothing factor alpha_ for substep alpha_h_
+  float alpha_ = 0.0f;
   // Outputs.
   std::vector<Transform> local_;
   std::vector<Transform> model_;
+  std::vector<float> fk_scratch_;  // compute_pose()'s, for more than kStackJoints joints
   Transform root_;
   FootState feet_[kSideCount];
 };

@@ -1,9 +1,10 @@
 // Foot repair per phase (DESIGN.md step 5), shared by the quality bake and
 // the run-time controller so both judge and play the same motion:
 // Flying = the deformed FK foot; Landing = blend from FK to the lock;
-// Supporting = the lock, fixed in world space; Departing = blend from the
-// lock back to FK. Then two-bone IK puts the ankle on the goal with the foot's
-// orientation kept. Allocation-free.
+// Supporting = the lock, fixed in world space; Departing = the toe kept
+// where it was planted until the animation lifts it, then back to FK. Then
+// two-bone IK puts the ankle on the goal with the foot's orientation kept.
+// Allocation-free.
 #pragma once
 
 #include "gait/core/math.h"
@@ -48,10 +49,16 @@ struct FootLock {
 // The goal of the ankle for a phase. `fk` is the deformed FK foot and
 // `fk_source_rotation` its root-space rotation now; `lock` is the planted foot
 // (the predicted one during Landing); `tip_local` is the toe in the foot's
-// frame. Landing blends FK into the lock. Departing pivots the foot about its
-// locked toe as the heel rises (the foot's own rotation since the lock is
-// replayed on the locked one), then blends back into FK by toe-off. Blends
-// use smoothstep, so the goal is continuous in position and velocity.
+// frame (zero without a toe: the ankle then plays the toe's part). `fk` and
+// `lock` share one space with +Y up (world, or the root space at the same
+// instant). Flying = FK; Supporting = the lock; Landing blends FK into the
+// lock. Departing keeps the toe planted where the lock put it (horizontally;
+// its height follows the animation) while the foot turns about it with the
+// animation's heel rise, and releases it into FK as the animation lifts the
+// toe (from 1 cm above the locked toe's height to 4 cm), in any case over
+// the last 30 % of Departing; the goal is exactly FK when Flying starts.
+// Blends use smoothstep, so the goal is continuous in position and velocity
+// at every phase boundary (for an FK foot that is itself smooth).
 FootTarget foot_target(const PhaseState& phase, const FootTarget& fk,
                        const Quat& fk_source_rotation, const FootLock& lock,
                        const Vec3& tip_local);
