@@ -39,9 +39,9 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     // for velocity where the quality space has no sideways walk).
     EXPECT_TRUE(g.arrived);
     EXPECT_LE(g.final_error_m, 0.15f);
-    const bool cesium = GetParam().name == "cesium_man";
-    // CesiumMan's short stances leave soft-IK drift of up to 7.1 mm.
-    EXPECT_LE(g.planted_drift_mm, cesium ? 8.0f : 2.0f);
+    // Planted drift on every clip (CesiumMan's was up to 7.1 mm before the
+    // Departing toe hold; 0.00 mm now).
+    EXPECT_LE(g.planted_drift_mm, 2.0f);
     EXPECT_EQ(g.nan_count, 0);
     EXPECT_EQ(b0.nan_count + b1.nan_count, 0);
     // Locked feet: planted drift at least 10x below both baselines.
