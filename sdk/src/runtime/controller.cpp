@@ -623,9 +623,9 @@ void Controller::update_locks() {
       locked_[s] = false;
     } else if (!locked_[s]) {
       locks_[s] = fk_lock_at(side, path_, params_, u_);
-      // Where keep_legs_apart() had pushed the landing foot, if it had.
-      if (push_[s].x * push_[s].x + push_[s].z * push_[s].z < 0.01f)  // at most 10 cm
-        locks_[s].position += Vec3(push_[s].x, 0.0f, push_[s].z);
+      // Where keep_legs_apart() had pushed the landing foot, if it had (at
+      // most 3 passes of 10 cm), so the foot plants without a jump.
+      locks_[s].position += Vec3(push_[s].x, 0.0f, push_[s].z);
       locked_[s] = true;
     }
   }
