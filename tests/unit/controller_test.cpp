@@ -133,6 +133,36 @@ TEST(Controller, StopsOnBothFeetWithNothingSlidingAndStartsAgain) {
   EXPECT_GT(c->position().y, p0.y + 0.5f);
 }
 
+// A stop target the last step cannot reach (3 m ahead, or behind): the
+// fitted stride stays within 1.5 x the stride the stop began with (the
+// earlier bound, relative to the stride of the previous tick, compounded
+// to strides of 40 and 14 m/s), and a target behind does not stretch it.
+TEST(Controller, StopTargetOutOfReachKeepsTheStrideBounded) {
+  for (const float ahead : {3.0f, -2.0f}) {
+    SCOPED_TRACE(ahead);
+    MAKE_CONTROLLER(c);
+    for (int i = 0; i < 180; ++i) ASSERT_TRUE(c->tick(1.0f / 60, {0.0f, 1.1f}, 0.0f).ok());
+    ASSERT_EQ(c->state(), LocomotionState::kWalking);
+    const float stride0 = c->params().stride;
+    const Vec2 p0 = c->position();
+    c->set_stop_target(p0 + Vec2(0.0f, ahead));
+    float largest = 0.0f;
+    for (int i = 0; i < 120 && c->state() != LocomotionState::kStanding; ++i) {
+      ASSERT_TRUE(c->tick(1.0f / 60, {0.0f, 0.0f}, 0.0f).ok());
+      largest = std::max(largest, c->params().stride);
+    }
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+    EXPECT_LE(largest, std::max(1.5f * stride0, 0.5f) + 1e-5f);
+    if (ahead > 0.0f) {
+      EXPECT_GT(largest, stride0);  // it did stretch toward the target
+    } else {
+      EXPECT_GE(c->position().y, p0.y);  // a target behind: no step back
+      EXPECT_LE(largest, stride0 + 1e-5f);
+    }
+    EXPECT_TRUE(pose_finite(*c));
+  }
+}
+
 TEST(Controller, TeleportAndResetKeepThePoseValid) {
   MAKE_CONTROLLER(c);
   ASSERT_TRUE(c->teleport({3.0f, -2.0f}, 1.0f).ok());

@@ -317,6 +317,7 @@ void Controller::reset() {
   state_ = LocomotionState::kStanding;
   for (bool& l : locked_) l = false;
   since_query_ = 1e9f;
+  has_stop_target_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
@@ -330,6 +331,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
+  has_stop_target_ = false;  // it was where the character was going from elsewhere
   update_locks();
   compute_pose();
   return Status::Ok();
@@ -540,6 +542,11 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     if (state_ == LocomotionState::kWalking) {
       state_ = LocomotionState::kStopping;
       stand_at_ = next_stand_frame(u_);
+      // The last step may stretch to reach a stop target, by at most half
+      // the stride it had (0.5 at least, so a slow walk can still arrive).
+      // Fixed for the whole stop: refitted every tick, a bound relative to
+      // the current stride would compound (seen: stride 1 -> 40).
+      stop_stride_limit_ = std::max(1.5f * params_.stride, 0.5f);
     }
   } else {
     state_ = LocomotionState::kWalking;
@@ -595,9 +602,11 @@ void Controller::step(float h, Vec2 velocity, float heading) {
       b.z += c.root[c.frame_count].z - c.root[0].z;
     }
     const float src = std::hypot(b.x - a.x, b.z - a.z);
-    const float need = glm::length(stop_target_ - path_.position);
-    if (src > 1e-3f)
-      params_.stride = std::clamp(need / src, 0.0f, std::max(1.5f * params_.stride, 0.5f));
+    // The distance left along the way the root is going (a target behind
+    // or beside the character does not stretch the step).
+    const Vec2 ahead(std::sin(path_.heading), std::cos(path_.heading));
+    const float need = std::max(0.0f, glm::dot(stop_target_ - path_.position, ahead));
+    if (src > 1e-3f) params_.stride = std::clamp(need / src, 0.0f, stop_stride_limit_);
     target_.stride = params_.stride;
   }
   float du = h * params_.cadence * c.fps;

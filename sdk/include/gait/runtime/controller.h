@@ -112,7 +112,8 @@ class Controller {
   const MotionAsset& asset() const { return index_->asset(); }
 
   // Where a stop should end (world x, z): while coming to a stand, the last
-  // step's stride is fitted so the root arrives there. Cleared by walking.
+  // step's stride is fitted (at most 1.5 x the stride when the stop began)
+  // so the root arrives there. Cleared by walking, reset() and teleport().
   void set_stop_target(Vec2 target) { stop_target_ = target; has_stop_target_ = true; }
 
   // Back to the start: standing at the origin facing +Z.
@@ -185,6 +186,7 @@ class Controller {
   float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};
   bool has_stop_target_ = false;
+  float stop_stride_limit_ = 1.5f;  // largest stride of the fitted last step
   float since_query_ = 1e9f;
   float alpha_h_ = -1.0f;  // step(): the smoothing factor alpha_ for substep alpha_h_
   float alpha_ = 0.0f;
