@@ -78,6 +78,27 @@ TEST_P(Analysis, LoopIsClosedExactly) {
   EXPECT_NEAR(c.root.back().x, 0.0f, 1e-3f);
 }
 
+// The root never walks backward: every frame's step along +Z is >= 0 (to
+// 1 mm). On CesiumMan, whose root motion is derived from its feet, it went
+// 14 cm back per step while both feet were in the air, the lowest point
+// being a foot that swings forward; the stop fitting then missed the target.
+TEST_P(Analysis, RootNeverWalksBackward) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  Result<CycleAnalysis> a = test::analyze_case(GetParam());
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  const Cycle& c = a->cycle;
+  float worst = 0.0f;
+  int at = -1;
+  for (int f = 0; f < c.frame_count; ++f) {
+    const float step = c.root[f + 1].z - c.root[f].z;
+    if (step < worst) {
+      worst = step;
+      at = f;
+    }
+  }
+  EXPECT_GE(worst, -0.001f) << "frame " << at;
+}
+
 INSTANTIATE_TEST_SUITE_P(Clips, Analysis, testing::ValuesIn(test::walking_clips()),
                          test::clip_case_name);
 

@@ -401,9 +401,18 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   if (travel_speed < 0.1f * leg) {
     derived = true;
     const float sigma = 0.012f * leg;
-    Vec2 offset(0.0f);
+    // Only a point moving backward (against the body's facing) can be the
+    // one on the ground: when both feet are in the air, the lowest point
+    // may be a foot swinging forward, and following it would walk the root
+    // backward (CesiumMan: 14 cm back per step). A point counts fully once
+    // it moves backward by 1 % of the leg per frame; with none moving
+    // backward, the root keeps the last frame's motion.
+    const float back_full = 0.01f * leg;
+    Vec2 offset(0.0f), last_step(0.0f);
     std::vector<Vec2> offsets(f_count, Vec2(0.0f));
     for (int f = 0; f + 1 < f_count; ++f) {
+      const float yaw_f = facing_yaw(P(f, legs.legs[0].upper), P(f, legs.legs[1].upper));
+      const Vec2 forward(std::sin(yaw_f), std::cos(yaw_f));
       Vec2 num(0.0f);
       float den = 0.0f;
       float hmin = 1e9f;
@@ -413,12 +422,16 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
       for (int side = 0; side < kSideCount; ++side)
         for (int p = 0; p < fps_[side].count; ++p) {
           const float h = 0.5f * (height(f, side, p) + height(f + 1, side, p));
-          const float w = std::exp(-(h - hmin) / sigma);
           const int joint = fps_[side].joint[p];
-          num += w * xz(P(f + 1, joint) - P(f, joint));
+          const Vec2 d = xz(P(f + 1, joint) - P(f, joint));
+          const float back = std::clamp(-glm::dot(d, forward) / back_full, 0.0f, 1.0f);
+          const float w = std::exp(-(h - hmin) / sigma) * back;
+          num += w * d;
           den += w;
         }
-      offset -= num / den;
+      const Vec2 step = den > 1e-6f ? -num / den : last_step;
+      offset += step;
+      last_step = step;
       offsets[f + 1] = offset;
     }
     for (int f = 0; f < f_count; ++f)
