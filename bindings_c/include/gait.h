@@ -216,11 +216,16 @@ typedef struct gait_index_options {
   /* The paper's controllable quality: samples below it are never used, nor
    * are discarded ones. (0, 1]; 0 = the default 0.5. */
   float min_quality;
-  /* Nearest samples considered per query, 1..64; 0 = the default 8. */
+  /* Nearest samples considered per query, 1..64; 0 = the default 16. */
   int32_t neighbours;
-  /* Among them the lowest distance + quality_weight * (1 - quality) wins.
-   * 0 = the default 0.25; a negative value means exactly 0 (plain nearest). */
+  /* Among them the lowest distance + quality_weight * (1 - quality)
+   * + stride_weight * |stride - 1| wins.
+   * 0 = the default 0.25; a negative value means exactly 0. */
   float quality_weight;
+  /* Preference for the source's own stride (speed from cadence rather than
+   * from stretched steps, whose gap the feet must close at toe-off).
+   * 0 = the default 1.5; a negative value means exactly 0. */
+  float stride_weight;
 } gait_index_options;
 
 typedef enum gait_side {

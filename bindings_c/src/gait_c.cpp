@@ -298,7 +298,8 @@ gait_result index_options(const Call& call, const gait_index_options& in, const 
     if (in.neighbours < 1 || in.neighbours > gait::ParamIndex::kMaxNeighbours)
       return call.fail(GAIT_RESULT_OUT_OF_RANGE,
                        std::string(field) + ".neighbours must be in 1.." +
-                           std::to_string(gait::ParamIndex::kMaxNeighbours) + " (0 = 8), got " +
+                           std::to_string(gait::ParamIndex::kMaxNeighbours) + " (0 = " +
+                           std::to_string(gait::ParamIndexOptions{}.k) + "), got " +
                            std::to_string(in.neighbours));
     o.k = in.neighbours;
   }
@@ -309,8 +310,15 @@ gait_result index_options(const Call& call, const gait_index_options& in, const 
                            num(in.quality_weight));
     o.quality_weight = std::max(0.0f, in.quality_weight);
   }
+  if (in.stride_weight != 0.0f) {
+    if (!finite(in.stride_weight))
+      return call.fail(GAIT_RESULT_OUT_OF_RANGE,
+                       std::string(field) + ".stride_weight must be finite, got " +
+                           num(in.stride_weight));
+    o.stride_weight = std::max(0.0f, in.stride_weight);
+  }
   *out = o;
-  *filled = {o.min_quality, o.k, o.quality_weight};
+  *filled = {o.min_quality, o.k, o.quality_weight, o.stride_weight};
   return GAIT_RESULT_OK;
 }
 

@@ -333,8 +333,8 @@ static void test_bake_walker(void) {
   CHECK(fabsf(info.cycle_duration - (float)info.frame_count / info.fps) < 1e-4f);
   CHECK(fabsf(info.neutral_speed - info.cycle_length / info.cycle_duration) < 1e-4f);
   /* Defaults filled in. */
-  CHECK(info.index.min_quality == 0.5f && info.index.neighbours == 8 &&
-        info.index.quality_weight == 0.25f);
+  CHECK(info.index.min_quality == 0.5f && info.index.neighbours == 16 &&
+        info.index.quality_weight == 0.25f && info.index.stride_weight == 1.5f);
   /* Progress: reported, never backwards, finishing at the total. */
   CHECK(prog.calls > 0);
   CHECK(!prog.went_back);
@@ -416,6 +416,9 @@ static void test_bake_errors(void) {
   small_walker_bake_desc(&d);
   d.index.quality_weight = (float)INFINITY;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "quality_weight inf");
+  small_walker_bake_desc(&d);
+  d.index.stride_weight = (float)NAN;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "stride_weight NaN");
 
   /* Files. */
   small_walker_bake_desc(&d);

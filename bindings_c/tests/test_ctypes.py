@@ -70,7 +70,7 @@ class Box(C.Structure):
 
 class IndexOptions(C.Structure):
     _fields_ = [("min_quality", C.c_float), ("neighbours", C.c_int32),
-                ("quality_weight", C.c_float)]
+                ("quality_weight", C.c_float), ("stride_weight", C.c_float)]
 
 
 class LegMap(C.Structure):

@@ -89,12 +89,13 @@ std::vector<QualitySample> random_samples(int n, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> along(-1.0f, 3.0f), across(-0.8f, 0.8f),
       turn(-2.5f, 2.5f), facing(-std::numbers::pi_v<float>, std::numbers::pi_v<float>),
-      q01(0.0f, 1.0f);
+      q01(0.0f, 1.0f), stride(0.2f, 2.2f);
   std::vector<QualitySample> s;
   for (int i = 0; i < n; ++i) {
     const Outcome o{along(rng), across(rng), turn(rng), facing(rng)};
     const bool valid = q01(rng) >= 0.15f;
     s.push_back(make_sample(o, valid ? q01(rng) : 0.95f, valid));
+    s.back().params.stride = stride(rng);
   }
   return s;
 }
@@ -134,7 +135,9 @@ std::vector<Reference> reference_nearest(const MotionAsset& asset, const ParamIn
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!samples[i].valid() || samples[i].quality < o.min_quality) continue;
     const double d = reference_distance(q, samples[i].outcome, o);
-    all.push_back({static_cast<int>(i), d, d + o.quality_weight * (1.0 - samples[i].quality)});
+    all.push_back({static_cast<int>(i), d,
+                   d + o.quality_weight * (1.0 - samples[i].quality) +
+                       o.stride_weight * std::abs(samples[i].params.stride - 1.0)});
   }
   std::sort(all.begin(), all.end(), [](const Reference& a, const Reference& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.sample < b.sample);
@@ -162,7 +165,7 @@ std::shared_ptr<const ParamIndex> build_or_die(std::shared_ptr<const MotionAsset
 TEST(ParamIndexTest, TreeEqualsBruteForceAndReferenceOver1000Queries) {
   const auto asset = make_asset(random_samples(4000, 7));
   ASSERT_NE(asset, nullptr);
-  const ParamIndexOptions options;  // k = 8, quality_weight 0.25, min_quality 0.5
+  const ParamIndexOptions options;  // k = 16, quality 0.25, stride 1.5, min_quality 0.5
   const auto index = build_or_die(asset, options);
   ASSERT_NE(index, nullptr);
   int different_from_nearest = 0;
@@ -341,6 +344,46 @@ TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
   ASSERT_NE(w0, nullptr);
   ASSERT_TRUE(w0->find(q, &m).ok());
   EXPECT_EQ(m.sample, 0);
+}
+
+// Two samples that do the same (same outcome, same quality): the one with
+// the source's stride wins by default; without the stride term the tie goes
+// to the lower sample index. A slightly nearer stretched sample still loses
+// while its distance advantage is under stride_weight * |stride - 1|.
+TEST(ParamIndexTest, StrideTermPrefersTheSourceStride) {
+  std::vector<QualitySample> samples = {make_sample({1.20f, 0.0f, 0.0f, 0.0f}, 1.0f),
+                                        make_sample({1.25f, 0.0f, 0.0f, 0.0f}, 1.0f),
+                                        make_sample({1.25f, 0.0f, 0.0f, 0.0f}, 1.0f)};
+  samples[0].params.stride = 0.8f;  // 0.05 m/s nearer the query: 0.2 key units
+  samples[1].params.stride = 1.3f;
+  samples[2].params.stride = 1.0f;
+  const auto asset = make_asset(samples);
+  ASSERT_NE(asset, nullptr);
+  const ParamQuery q{{1.2f, 0.0f, 0.0f, 0.0f}};
+  ParamMatch m;
+  const auto preferring = build_or_die(asset);
+  ASSERT_NE(preferring, nullptr);
+  ASSERT_TRUE(preferring->find(q, &m).ok());
+  EXPECT_EQ(m.sample, 2);
+  EXPECT_NEAR(m.score, m.distance, 1e-6f);  // stride 1, quality 1: no preference term
+  ParamIndexOptions no_stride;
+  no_stride.stride_weight = 0.0f;
+  const auto plain = build_or_die(asset, no_stride);
+  ASSERT_NE(plain, nullptr);
+  ASSERT_TRUE(plain->find(q, &m).ok());
+  EXPECT_EQ(m.sample, 0);  // the nearest
+  ParamIndexOptions weak;
+  weak.stride_weight = 0.5f;  // 0.5 * 0.2 = 0.1 < 0.2: distance wins
+  const auto w = build_or_die(asset, weak);
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(w->find(q, &m).ok());
+  EXPECT_EQ(m.sample, 0);
+  // Between the two equidistant ones, without the stride term: the lower index.
+  const ParamQuery far{{1.25f, 0.0f, 0.0f, 0.0f}};
+  ASSERT_TRUE(plain->find(far, &m).ok());
+  EXPECT_EQ(m.sample, 1);
+  ASSERT_TRUE(preferring->find(far, &m).ok());
+  EXPECT_EQ(m.sample, 2);
 }
 
 // 200 samples with facings in [-2.5, 2.5] rad (at least 0.6 rad from the
@@ -601,6 +644,14 @@ TEST(ParamIndexBuildTest, QualityWeightNegative) {
   ParamIndexOptions o;
   o.quality_weight = -0.25f;
   expect_out_of_range(o, "quality_weight");
+}
+
+TEST(ParamIndexBuildTest, StrideWeightNegativeOrNaN) {
+  ParamIndexOptions o;
+  o.stride_weight = -1.0f;
+  expect_out_of_range(o, "stride_weight");
+  o.stride_weight = kNaN;
+  expect_out_of_range(o, "stride_weight");
 }
 
 TEST(ParamIndexBuildTest, SpeedUnitZero) {

@@ -141,6 +141,8 @@ Status validate(const ParamIndexOptions& o) {
                                          ", got " + std::to_string(o.k)};
   if (!(std::isfinite(o.quality_weight) && o.quality_weight >= 0.0f))
     return out_of_range("quality_weight", "finite and >= 0", o.quality_weight);
+  if (!(std::isfinite(o.stride_weight) && o.stride_weight >= 0.0f))
+    return out_of_range("stride_weight", "finite and >= 0", o.stride_weight);
   if (!(std::isfinite(o.speed_unit) && o.speed_unit > 0.0f))
     return out_of_range("speed_unit", "finite and > 0 (m/s)", o.speed_unit);
   if (!(std::isfinite(o.turn_rate_unit) && o.turn_rate_unit > 0.0f))
@@ -202,7 +204,7 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
                       std::to_string(options.min_quality)};
   const size_t n = p->ids_.size();
   p->points_.resize(n * 4);
-  p->quality_term_.resize(n);
+  p->preference_.resize(n);
   p->facing_lo_ = std::numeric_limits<float>::max();
   p->facing_hi_ = std::numeric_limits<float>::lowest();
   for (size_t i = 0; i < n; ++i) {
@@ -211,7 +213,8 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     p->key_of(s.outcome, key);
     p->facing_lo_ = std::min(p->facing_lo_, key[3]);
     p->facing_hi_ = std::max(p->facing_hi_, key[3]);
-    p->quality_term_[i] = options.quality_weight * (1.0f - s.quality);
+    p->preference_[i] = options.quality_weight * (1.0f - s.quality) +
+                        options.stride_weight * std::fabs(s.params.stride - 1.0f);
   }
   try {
     p->tree_ = std::make_unique<Tree>(p->points_.data(), n);
@@ -227,11 +230,11 @@ namespace {
 // Converts the raw entries of a NearestSet (tree point index, squared
 // distance) into matches (sample index, distance, score).
 void finish(std::span<ParamMatch> entries, const std::vector<int>& ids,
-            const std::vector<float>& quality_term) {
+            const std::vector<float>& preference) {
   for (ParamMatch& m : entries) {
     const size_t point = static_cast<size_t>(m.sample);
     m.distance = std::sqrt(m.distance);
-    m.score = m.distance + quality_term[point];
+    m.score = m.distance + preference[point];
     m.sample = ids[point];
   }
 }
@@ -283,7 +286,7 @@ Status ParamIndex::nearest(const ParamQuery& query, std::span<ParamMatch> out,
     return {StatusCode::kInternal, std::string("ParamIndex: FLANN search failed: ") + e.what()};
   }
   *count = set.count();
-  finish(out.first(static_cast<size_t>(*count)), ids_, quality_term_);
+  finish(out.first(static_cast<size_t>(*count)), ids_, preference_);
   return Status::Ok();
 }
 
@@ -311,7 +314,7 @@ Status ParamIndex::find_brute_force(const ParamQuery& query, ParamMatch* best) c
   NearestSet set(buffer, capacity, distance);
   for (size_t i = 0; i < ids_.size(); ++i) set.addPoint(0.0f, i);
   const int count = set.count();
-  finish(std::span<ParamMatch>(buffer, static_cast<size_t>(count)), ids_, quality_term_);
+  finish(std::span<ParamMatch>(buffer, static_cast<size_t>(count)), ids_, preference_);
   *best = best_of(std::span<const ParamMatch>(buffer, static_cast<size_t>(count)));
   return Status::Ok();
 }

@@ -33,10 +33,16 @@ struct ParamIndexOptions {
   // discarded (invalid) samples whatever their quality. [0, 1].
   float min_quality = 0.5f;
   // Neighbours considered per query (1..ParamIndex::kMaxNeighbours).
-  int k = 8;
-  // The choice among the k: normalized distance + quality_weight * (1 - q),
-  // lowest wins. Finite and >= 0; 0 = the plain nearest neighbour.
+  int k = 16;
+  // The choice among the k: normalized distance + quality_weight * (1 - q)
+  // + stride_weight * |stride - 1|, lowest wins. Finite and >= 0; both 0 =
+  // the plain nearest neighbour.
   float quality_weight = 0.25f;
+  // Preference for the source's own stride length: a stride s != 1 makes
+  // the animated foot slide by (s - 1) strides under the planted one during
+  // stance, a gap the foot repair must close when the foot lifts (skate),
+  // while the same speed from cadence needs no repair.
+  float stride_weight = 1.5f;
   // Normalization of the outcome key: metres per second for the two speeds,
   // radians per second for the turn rate, radians for the facing offset.
   // A difference of one unit of each counts the same. Finite and > 0.
@@ -52,7 +58,8 @@ struct ParamQuery {
 struct ParamMatch {
   int sample = -1;       // index into asset.samples()
   float distance = 0.0f; // normalized outcome distance of that sample (key units)
-  float score = 0.0f;    // distance + quality_weight * (1 - quality) (lower is better)
+  float score = 0.0f;    // distance + quality_weight * (1 - quality)
+                         // + stride_weight * |stride - 1| (lower is better)
 };
 
 class ParamIndex {
@@ -119,7 +126,7 @@ class ParamIndex {
   ParamIndexOptions options_;
   std::vector<int> ids_;       // sample index of each tree point
   std::vector<float> points_;  // ids_.size() * 4 keys (row-major); FLANN points into it
-  std::vector<float> quality_term_;  // quality_weight * (1 - q) of each tree point
+  std::vector<float> preference_;  // quality and stride terms of the score, per tree point
   float facing_period_ = 0.0f;  // 2 pi / facing_unit: the key's facing period
   float facing_lo_ = 0.0f;      // smallest and largest facing key of the points
   float facing_hi_ = 0.0f;
