@@ -163,6 +163,44 @@ TEST(Controller, StopTargetOutOfReachKeepsTheStrideBounded) {
   }
 }
 
+// A foot plants where its Landing goal was going: the ankle moves little in
+// the tick Supporting begins. The lock used to be the FK foot up to a tick
+// after Supporting began, a jump of 1-3 cm in a strafe (the deformation
+// moves the animated foot under the planted one), ~1 cm here.
+TEST(Controller, FootPlantsWithoutAJump) {
+  // Without the stride preference, so that stretched and shortened steps
+  // (the animated foot sliding under the planted one) are chosen too.
+  ParamIndexOptions io;
+  io.stride_weight = 0.0f;
+  ASSERT_NE(small_index(), nullptr);
+  auto index = ParamIndex::build(small_index()->asset_ptr(), io);
+  ASSERT_TRUE(index.ok()) << index.status().to_string();
+  auto made = Controller::create(*index);
+  ASSERT_TRUE(made.ok()) << made.status().to_string();
+  Controller* c = made->get();
+  float worst = 0.0f;
+  int plants = 0;
+  Vec3 prev[kSideCount];
+  FootPhase was[kSideCount] = {FootPhase::kFlying, FootPhase::kFlying};
+  for (int i = 0; i < 600; ++i) {
+    // Walking +Z while facing 0.5 rad to the side, speed changing.
+    const float speed = 1.0f + 0.5f * std::sin(0.01f * i);
+    ASSERT_TRUE(c->tick(1.0f / 60, {0.0f, speed}, 0.5f).ok());
+    for (int s = 0; s < kSideCount; ++s) {
+      const FootState& f = c->foot(static_cast<Side>(s));
+      if (i > 0 && f.phase == FootPhase::kSupporting && was[s] == FootPhase::kLanding) {
+        worst = std::max(worst, glm::length(f.ankle_position - prev[s]));
+        ++plants;
+      }
+      prev[s] = f.ankle_position;
+      was[s] = f.phase;
+    }
+  }
+  EXPECT_GE(plants, 10);
+  EXPECT_LT(worst, 0.004f);
+  std::printf("plants %d, largest ankle move as Supporting begins %.4f m\n", plants, worst);
+}
+
 TEST(Controller, TeleportAndResetKeepThePoseValid) {
   MAKE_CONTROLLER(c);
   ASSERT_TRUE(c->teleport({3.0f, -2.0f}, 1.0f).ok());

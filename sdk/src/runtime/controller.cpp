@@ -617,21 +617,39 @@ void Controller::step(float h, Vec2 velocity, float heading) {
       state_ = LocomotionState::kStanding;
     }
   }
+  const PathState before = path_;
+  const float u_before = u_;
   advance_path(c, params_, u_, u_ + du, &path_);
   u_ = fmod_frames(u_ + du, n);
   if (state_ == LocomotionState::kStanding) u_ = stand_at_;
-  update_locks();
+  update_locks(&before, u_before, du);
 }
 
-void Controller::update_locks() {
+void Controller::update_locks(const PathState* before, float u_before, float du) {
   phases_u_ = u_;  // compute_pose() reuses the phases while u_ stays
+  const float n = static_cast<float>(asset_->cycle().frame_count);
   for (int s = 0; s < kSideCount; ++s) {
     const Side side = static_cast<Side>(s);
     const PhaseState ph = phases_[s] = phase_state(*asset_, side, u_);
     if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding) {
       locked_[s] = false;
     } else if (!locked_[s]) {
-      locks_[s] = fk_lock_at(side, path_, params_, u_);
+      // The lock is the FK foot at the moment Supporting began, which this
+      // step passed `a` frames after u_before: where the Landing goal was
+      // converging to (the FK foot at u_ instead, up to a tick later, is
+      // 1-3 cm further along when the deformation moves the animated foot
+      // under the planted one, as a strafe does).
+      const float a = before ? circular_span(u_before,
+                                             static_cast<float>(asset_->timeline(side).support_start),
+                                             n)
+                             : 1e9f;
+      if (a <= du) {
+        PathState at = *before;
+        advance_path(asset_->cycle(), params_, u_before, u_before + a, &at);
+        locks_[s] = fk_lock_at(side, at, params_, u_before + a);
+      } else {
+        locks_[s] = fk_lock_at(side, path_, params_, u_);
+      }
       // Where keep_legs_apart() had pushed the landing foot, if it had (at
       // most 3 passes of 10 cm), so the foot plants without a jump.
       locks_[s].position += Vec3(push_[s].x, 0.0f, push_[s].z);

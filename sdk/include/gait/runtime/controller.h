@@ -148,7 +148,9 @@ class Controller {
   QueryCache query_cache_[kFacingRetries];
   float facing_period_ = 0.0f;  // of the index's key (2 pi / facing_unit)
 
-  void update_locks();
+  // Phases and locks at u_; after a step from (before, u_before) by du
+  // frames, a foot that began Supporting in it locks where it was then.
+  void update_locks(const PathState* before = nullptr, float u_before = 0.0f, float du = 0.0f);
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
