@@ -278,8 +278,16 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
     // At most 10 cm a pass: legs deeper in each other than that are not a
     // transition to smooth over (and absurd radii from a hostile asset must
     // not throw the foot to infinity: fuzz finding, regression_test.cpp).
+    // The foot moves the closest point of its leg by about the point's
+    // share of the hip-to-ankle length (the leg swings from the hip): a
+    // knee or thigh that touches needs the foot pushed further (by at most
+    // 4 x the shortfall), or the passes would not converge.
+    const Vec3 hip = fk[swing].upper.translation;
+    const float reach = glm::length(rep->leg[swing].ankle - hip);
+    const float lever =
+        reach > 1e-4f ? std::clamp(glm::length(g.on_swing - hip) / reach, 0.25f, 1.0f) : 1.0f;
     FootTarget goal = rep->goal[swing];
-    goal.position += n * std::min(clearance - g.separation, 0.1f);
+    goal.position += n * std::min((clearance - g.separation) / lever, 0.1f);
     LegSolve solved;
     if (!solve_leg(fk[swing], goal, soft_start, forward, &solved).ok()) break;
     rep->goal[swing] = goal;
