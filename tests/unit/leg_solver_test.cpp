@@ -1,6 +1,8 @@
 // keep_legs_apart(): the run-time clearance between the legs (leg_solver.h).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "gait/runtime/leg_solver.h"
 
 namespace gait {
@@ -61,6 +63,28 @@ TEST(KeepLegsApart, PushesTheSwingingFootOutOfThePlantedLeg) {
   EXPECT_EQ(rep.goal[l].position, untouched.goal[l].position);
   EXPECT_FLOAT_EQ(rep.goal[r].position.y, untouched.goal[r].position.y);
   EXPECT_LT(rep.goal[r].position.x, untouched.goal[r].position.x - 0.01f);
+}
+
+// Knees that touch with the feet apart: the foot must move further than
+// the shortfall, since the knee moves only by its share of the hip-to-ankle
+// length. Measured: -3.8 cm before, +3.1 cm after one pass (pushing by the
+// shortfall alone left the knees 1.5 mm inside each other).
+TEST(KeepLegsApart, AKneeContactResolvesInOnePass) {
+  CrossedLegs legs(FootPhase::kFlying);
+  const int r = static_cast<int>(Side::kRight);
+  legs.fk[r].lower.translation = {0.0f, 0.5f, 0.05f};
+  legs.fk[r].foot.translation = {-0.12f, 0.12f, 0.05f};
+  legs.fk[r].tip = legs.fk[r].foot.translation + Vec3(0.0f, -0.05f, 0.15f);
+  legs.in[r].lock = {legs.fk[r].foot.translation, legs.fk[r].foot.rotation,
+                     legs.fk[r].foot.rotation};
+  legs.in[r].tip_local = legs.fk[r].tip - legs.fk[r].foot.translation;
+  LegRepair rep = legs.repaired();
+  LegRepair measured = rep;
+  const float before = legs.gap(&measured, 0.02f, 0);
+  ASSERT_LT(before, 0.0f) << "the knees must interpenetrate";
+  const float after = legs.gap(&rep, 0.02f, 1);
+  std::printf("knee contact: gap %.4f m before, %.4f m after one pass\n", before, after);
+  EXPECT_GT(after, 0.015f);
 }
 
 TEST(KeepLegsApart, AlreadyClearLegsAreLeftAlone) {
