@@ -121,5 +121,25 @@ TEST(KeepLegsApart, ALandingFootGivesWayToAPlantedOne) {
   EXPECT_GE(legs.gap(&rep, 0.01f, 3), 0.0f);
 }
 
+// Which leg keep_legs_apart() (and the controller's early-out) may move.
+TEST(KeepLegsApart, LegToMove) {
+  using P = FootPhase;
+  auto move = [](P left, P right) {
+    FootGoalInput in[kSideCount];
+    in[static_cast<int>(Side::kLeft)].phase.phase = left;
+    in[static_cast<int>(Side::kRight)].phase.phase = right;
+    return leg_to_move(in);
+  };
+  const int l = static_cast<int>(Side::kLeft), r = static_cast<int>(Side::kRight);
+  EXPECT_EQ(move(P::kFlying, P::kSupporting), l);
+  EXPECT_EQ(move(P::kDeparting, P::kFlying), r);
+  EXPECT_EQ(move(P::kFlying, P::kLanding), l);   // the one in the air first
+  EXPECT_EQ(move(P::kSupporting, P::kLanding), r);
+  EXPECT_EQ(move(P::kLanding, P::kDeparting), l);
+  EXPECT_EQ(move(P::kSupporting, P::kDeparting), -1);  // both planted
+  EXPECT_EQ(move(P::kFlying, P::kFlying), -1);
+  EXPECT_EQ(move(P::kLanding, P::kLanding), -1);
+}
+
 }  // namespace
 }  // namespace gait

@@ -831,14 +831,11 @@ void Controller::compute_pose() {
       rep.leg[s].foot_rotation = model_[l.foot].rotation;
     }
   }
-  // keep_legs_apart() moves only a Flying leg, or a Landing one against a
-  // planted one; with both feet alike (double support) it only measures,
-  // and when no pair of capsules is closer than the clearance it changes
-  // nothing either: skip it then (legs_clear() gives the same answer).
-  auto rank = [&](int s) {
-    const FootPhase ph = in[s].phase.phase;
-    return ph == FootPhase::kFlying ? 2 : ph == FootPhase::kLanding ? 1 : 0;
-  };
+  // keep_legs_apart() moves only the leg leg_to_move() names; with both
+  // feet alike (double support) it only measures, and when no pair of
+  // capsules is closer than the clearance it changes nothing either: skip it
+  // then (legs_clear() gives the same answer).
+  const int swing = leg_to_move(in);
   float radii[kSideCount][3];
   for (int s = 0; s < kSideCount; ++s) {
     const LegGeometry& g = asset_->leg(static_cast<Side>(s));
@@ -846,8 +843,7 @@ void Controller::compute_pose() {
     radii[s][1] = g.shin_radius;
     radii[s][2] = g.foot_radius;
   }
-  if (rank(0) == rank(1) ||
-      legs_clear(fk, rep, radii, rank(0) > rank(1) ? 0 : 1, settings_.leg_clearance)) {
+  if (swing < 0 || legs_clear(fk, rep, radii, swing, settings_.leg_clearance)) {
     for (Vec3& p : push_) p = Vec3(0.0f);
   } else {
     // Keep the swinging leg clear of the planted one through parameter

@@ -245,20 +245,22 @@ LegGap leg_gap(const LegPose fk[kSideCount], const LegRepair& rep,
 
 }  // namespace
 
-float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
-                      const float radii[kSideCount][3], float clearance, int iterations,
-                      float soft_start, const Vec3& forward, LegRepair* rep) {
-  // The leg to move: the one in the air (Flying), else one still settling
-  // (Landing) against one that is planted; never a planted one.
+int leg_to_move(const FootGoalInput in[kSideCount]) {
+  // The one in the air (Flying), else one still settling (Landing) against
+  // one that is planted; never a planted one.
   auto rank = [&](int s) {
     const FootPhase ph = in[s].phase.phase;
     return ph == FootPhase::kFlying ? 2 : ph == FootPhase::kLanding ? 1 : 0;
   };
-  if (rank(0) == rank(1)) {
-    // Both planted, or both free: nothing to push against (report the gap).
-    return leg_gap(fk, *rep, radii, 0).separation;
-  }
-  const int swing = rank(0) > rank(1) ? 0 : 1;
+  return rank(0) == rank(1) ? -1 : rank(0) > rank(1) ? 0 : 1;
+}
+
+float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
+                      const float radii[kSideCount][3], float clearance, int iterations,
+                      float soft_start, const Vec3& forward, LegRepair* rep) {
+  const int swing = leg_to_move(in);
+  // Both planted, or both free: nothing to push against (report the gap).
+  if (swing < 0) return leg_gap(fk, *rep, radii, 0).separation;
   LegGap g = leg_gap(fk, *rep, radii, swing);
   // The side away from the other leg, for when the closest points coincide
   // (or are one above the other): from the other hip to the swinging one.

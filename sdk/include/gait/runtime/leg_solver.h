@@ -113,6 +113,11 @@ struct LegRepair {
 Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                    float soft_start, float max_drop, const Vec3& forward, LegRepair* out);
 
+// The leg keep_legs_apart() may move: the Flying one, else a Landing one
+// against a planted (Supporting, Departing) one; -1 when both feet are
+// alike (both planted, both in the air), where it only measures.
+int leg_to_move(const FootGoalInput in[kSideCount]);
+
 // Run-time clearance between the legs (the controller's, after
 // repair_legs): the quality space was measured with the parameters held, and
 // a change of parameters mid-step can bring the swinging leg into the
