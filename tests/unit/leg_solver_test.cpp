@@ -141,5 +141,29 @@ TEST(KeepLegsApart, LegToMove) {
   EXPECT_EQ(move(P::kLanding, P::kLanding), -1);
 }
 
+// A goal the animated leg already reaches is returned as the animation
+// (no IK solve); a goal a hair away goes through the IK and lands within
+// round-off of the same pose.
+TEST(SolveLeg, GoalAtTheAnimatedFootKeepsTheAnimation) {
+  CrossedLegs legs(FootPhase::kFlying);
+  const LegPose& fk = legs.fk[static_cast<int>(Side::kRight)];
+  const FootTarget at{fk.foot.translation, fk.foot.rotation};
+  LegSolve same, near;
+  ASSERT_TRUE(solve_leg(fk, at, 0.97f, Vec3(0.0f, 0.0f, 1.0f), &same).ok());
+  EXPECT_EQ(same.knee, fk.lower.translation);
+  EXPECT_EQ(same.ankle, fk.foot.translation);
+  EXPECT_EQ(same.tip, fk.tip);
+  EXPECT_EQ(same.upper_rotation, fk.upper.rotation);
+  EXPECT_EQ(same.lower_rotation, fk.lower.rotation);
+  EXPECT_EQ(same.residual, 0.0f);
+  EXPECT_TRUE(same.reached);
+  const FootTarget hair{fk.foot.translation + Vec3(1e-6f, 0.0f, 0.0f), fk.foot.rotation};
+  ASSERT_TRUE(solve_leg(fk, hair, 0.97f, Vec3(0.0f, 0.0f, 1.0f), &near).ok());
+  EXPECT_LT(glm::length(near.knee - same.knee), 1e-5f);
+  EXPECT_LT(glm::length(near.ankle - same.ankle), 1e-5f);
+  EXPECT_GT(std::abs(glm::dot(near.upper_rotation, same.upper_rotation)), 1.0f - 1e-6f);
+  EXPECT_GT(std::abs(glm::dot(near.lower_rotation, same.lower_rotation)), 1.0f - 1e-6f);
+}
+
 }  // namespace
 }  // namespace gait

@@ -143,6 +143,21 @@ float soft_reach(const LegPose& fk, float soft_start) {
 
 Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
                  const Vec3& forward, LegSolve* out) {
+  if (goal.position == fk.foot.translation && goal.rotation == fk.foot.rotation &&
+      is_finite(goal.position)) {
+    // The animated leg already reaches the goal (a Flying foot nothing
+    // pushed, the pelvis not lowered): the IK would give it back to round-off
+    // (soft IK never softens the animation's own reach).
+    out->upper_rotation = fk.upper.rotation;
+    out->lower_rotation = fk.lower.rotation;
+    out->foot_rotation = goal.rotation;
+    out->knee = fk.lower.translation;
+    out->ankle = fk.foot.translation;
+    out->tip = fk.tip;
+    out->residual = 0.0f;
+    out->reached = true;
+    return Status::Ok();
+  }
   const Vec3 hip = fk.upper.translation;
   const Vec3 knee = fk.lower.translation;
   const Vec3 ankle = fk.foot.translation;
