@@ -5,11 +5,14 @@
 #   scripts/fuzz.sh --ci            every harness for a bounded run (CI), ~10 min in all
 #   scripts/fuzz.sh --time 3600     every harness for an hour
 #   scripts/fuzz.sh --runs 5000000 gait_fuzz_bvh    one harness, longer
+#   scripts/fuzz.sh --jobs 2 gait_fuzz_controller   1,000,000 runs on 2 cores
 #   scripts/fuzz.sh --catalogue     rewrite docs/errors.md from gait_error_catalogue
 #
 # Options: --runs N | --time SECONDS   per harness (default --runs 1000000)
 #          --ci                        bounded mode: CI_RUNS runs each (below)
 #          --parallel P                harnesses run P at a time (default 1)
+#          --jobs J                    each harness's runs split over J worker
+#                                      processes (default 1; --runs only)
 #          --no-build                  use the build as it is
 # Harnesses: gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
 #            (the C API) gait_fuzz_controller_cpp (the same inputs, C++ API)
@@ -24,8 +27,9 @@
 # <build>/fuzz_artifacts/<harness>/ and makes this script exit 1; replay it
 # with <build>/tests/fuzz/<harness> <file>.
 #
-# Runs under nice, one process per harness (-jobs=1), so it can share the
-# machine. Prints the executions each harness ran.
+# Runs under nice, one process per harness (-jobs=1; --jobs J for more), so
+# it can share the machine. Prints the executions each harness ran (summed
+# over its workers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -50,6 +54,7 @@ declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_asset]=as
 mode=runs
 amount=1000000
 parallel=1
+jobs=1
 build=1
 catalogue=0
 harnesses=()
@@ -59,6 +64,7 @@ while [[ $# -gt 0 ]]; do
     --runs) mode=runs; amount=$2; shift ;;
     --time) mode=time; amount=$2; shift ;;
     --parallel) parallel=$2; shift ;;
+    --jobs) jobs=$2; shift ;;
     --no-build) build=0 ;;
     --catalogue) catalogue=1 ;;
     -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
@@ -68,6 +74,8 @@ while [[ $# -gt 0 ]]; do
   shift
 done
 [[ ${#harnesses[@]} -eq 0 ]] && harnesses=("${ALL_HARNESSES[@]}")
+if ! [[ $jobs =~ ^[1-9][0-9]*$ ]]; then echo "fuzz.sh: --jobs must be a positive integer" >&2; exit 2; fi
+if [[ $jobs -gt 1 && $mode != runs ]]; then echo "fuzz.sh: --jobs goes with --runs" >&2; exit 2; fi
 
 configure() {
   if [[ ! -f $BUILD/CMakeCache.txt ]]; then
@@ -102,19 +110,20 @@ run_one() {
   local h=$1 limit
   case $mode in
     ci) limit="-runs=${CI_RUNS[$h]}" ;;
-    runs) limit="-runs=$amount" ;;
+    runs) limit="-runs=$(((amount + jobs - 1) / jobs))" ;;  # per worker
     time) limit="-max_total_time=$amount" ;;
   esac
   local corpus=$BUILD/fuzz_corpus/$h artifacts=$BUILD/fuzz_artifacts/$h/
   local logs=$BUILD/fuzz_logs/$h
   rm -rf "$logs"
   mkdir -p "$corpus" "$artifacts" "$logs"
-  local args=("$limit" -jobs=1 -max_len="${MAX_LEN[$h]}" -timeout=20 -rss_limit_mb=2560
+  local args=("$limit" -jobs="$jobs" -workers="$jobs" -max_len="${MAX_LEN[$h]}" -timeout=20 -rss_limit_mb=2560
               -print_final_stats=1 -artifact_prefix="$artifacts")
   [[ -n ${DICT[$h]:-} ]] && args+=(-dict="$ROOT/${DICT[$h]}")
   local start=$SECONDS rc=0
-  # With -jobs=1 libFuzzer runs one worker process whose output goes to
-  # fuzz-0.log in the working directory: run in the harness's log directory.
+  # With -jobs=J libFuzzer runs J worker processes whose output goes to
+  # fuzz-0.log .. fuzz-<J-1>.log in the working directory: run in the
+  # harness's log directory.
   ( cd "$logs" &&
     nice -n 10 "$BUILD/tests/fuzz/$h" "${args[@]}" "$corpus" "$BUILD/tests/fuzz/seeds/${SEEDS[$h]}" \
       >"$logs/driver.log" 2>&1 ) || rc=$?
@@ -137,7 +146,7 @@ run_one() {
 
 case $mode in
   ci) echo "fuzzing (bounded CI runs) in $BUILD" ;;
-  runs) echo "fuzzing ($amount runs each) in $BUILD" ;;
+  runs) echo "fuzzing ($amount runs each, over $jobs worker(s)) in $BUILD" ;;
   time) echo "fuzzing (${amount}s each) in $BUILD" ;;
 esac
 for h in "${harnesses[@]}"; do
