@@ -2,6 +2,9 @@
 // clip, with the baselines B0 and B1 on the same scenario.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "clip_cases.h"
 #include "gait/offline/path_eval.h"
 #include "gait/runtime/param_index.h"
@@ -29,6 +32,7 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(baked->asset);
   ASSERT_TRUE(index.ok()) << index.status().to_string();
   int collision_ticks = 0, ticks = 0, skate_10x = 0, scenarios = 0;
+  float worst_support = 1e9f;  // smallest B0/Gait of the Supporting skate
   for (const PathSpec& spec : standard_scenarios(20)) {
     SCOPED_TRACE(GetParam().name + " / " + spec.name);
     const FollowMeasures g = run(*index, spec, ControllerMode::kGait);
@@ -47,8 +51,14 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     // Locked feet: planted drift at least 10x below both baselines.
     EXPECT_LE(10.0f * g.planted_drift_mm, b0.planted_drift_mm);
     EXPECT_LE(10.0f * g.planted_drift_mm, b1.planted_drift_mm);
-    // Soft-weighted skate: below the same deformations without locking.
+    // Soft-weighted skate: below the same deformations without locking, and
+    // while a foot is Supporting at least 4x below B0 (measured: 4.6x in CMU
+    // 16_15's strafe, 13x or more everywhere else; medians 108-247x).
     EXPECT_LT(g.foot_skate_cm_s, b1.foot_skate_cm_s);
+    const int sup = static_cast<int>(FootPhase::kSupporting);
+    EXPECT_LE(4.0f * g.foot_skate_phase_cm_s[sup], b0.foot_skate_phase_cm_s[sup]);
+    worst_support = std::min(worst_support, b0.foot_skate_phase_cm_s[sup] /
+                                                std::max(g.foot_skate_phase_cm_s[sup], 1e-6f));
     EXPECT_LT(g.ik_failure_fraction, 0.02f);
     EXPECT_LT(g.ground_penetration_m, 0.01f);
     // No leg collision in any tick (keep_legs_apart covers the parameter
@@ -63,8 +73,10 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   // ground, the same animation for every method, dominates it).
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);
-  std::printf("%s: %d scenarios, skate 10x below B0 in %d, %d collision ticks of %d\n",
-              GetParam().name.c_str(), scenarios, skate_10x, collision_ticks, ticks);
+  std::printf(
+      "%s: %d scenarios, skate 10x below B0 in %d, Supporting skate >= %.1fx below B0, "
+      "%d collision ticks of %d\n",
+      GetParam().name.c_str(), scenarios, skate_10x, worst_support, collision_ticks, ticks);
 }
 
 TEST_P(PathFollowing, IsDeterministic) {
