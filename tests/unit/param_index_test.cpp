@@ -160,6 +160,18 @@ std::shared_ptr<const ParamIndex> build_or_die(std::shared_ptr<const MotionAsset
   return r.ok() ? *r : nullptr;
 }
 
+// The sample an index built with `options` chooses for `q` (-1 when the
+// build or the search fails; the failure is reported).
+int sample_chosen(std::shared_ptr<const MotionAsset> asset, const ParamIndexOptions& options,
+                  const ParamQuery& q) {
+  const auto index = build_or_die(std::move(asset), options);
+  if (index == nullptr) return -1;
+  ParamMatch m;
+  const Status s = index->find(q, &m);
+  EXPECT_TRUE(s.ok()) << s.to_string();
+  return s.ok() ? m.sample : -1;
+}
+
 // ---------------------------------------------------------------------------
 
 TEST(ParamIndexTest, TreeEqualsBruteForceAndReferenceOver1000Queries) {
@@ -334,16 +346,10 @@ TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
   EXPECT_EQ(m.sample, 1);
   ParamIndexOptions nearest_only;
   nearest_only.k = 1;
-  const auto k1 = build_or_die(asset, nearest_only);
-  ASSERT_NE(k1, nullptr);
-  ASSERT_TRUE(k1->find(q, &m).ok());
-  EXPECT_EQ(m.sample, 0);
+  EXPECT_EQ(sample_chosen(asset, nearest_only, q), 0);
   ParamIndexOptions no_weight;
   no_weight.quality_weight = 0.0f;
-  const auto w0 = build_or_die(asset, no_weight);
-  ASSERT_NE(w0, nullptr);
-  ASSERT_TRUE(w0->find(q, &m).ok());
-  EXPECT_EQ(m.sample, 0);
+  EXPECT_EQ(sample_chosen(asset, no_weight, q), 0);
 }
 
 // Two samples that do the same (same outcome, same quality): the one with
@@ -374,10 +380,7 @@ TEST(ParamIndexTest, StrideTermPrefersTheSourceStride) {
   EXPECT_EQ(m.sample, 0);  // the nearest
   ParamIndexOptions weak;
   weak.stride_weight = 0.5f;  // 0.5 * 0.2 = 0.1 < 0.2: distance wins
-  const auto w = build_or_die(asset, weak);
-  ASSERT_NE(w, nullptr);
-  ASSERT_TRUE(w->find(q, &m).ok());
-  EXPECT_EQ(m.sample, 0);
+  EXPECT_EQ(sample_chosen(asset, weak, q), 0);
   // Between the two equidistant ones, without the stride term: the lower index.
   const ParamQuery far{{1.25f, 0.0f, 0.0f, 0.0f}};
   ASSERT_TRUE(plain->find(far, &m).ok());
