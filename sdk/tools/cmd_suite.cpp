@@ -70,7 +70,8 @@ void add_suite(CLI::App& app, int* exit_code) {
         if (mode == ControllerMode::kGait && !m.arrived) ++failed;
         table << "| " << spec.name << " | " << name << " | " << (m.arrived ? "yes" : "no")
               << " | " << fmt(m.final_error_m) << " | " << fmt(m.foot_skate_cm_s, 1) << " | "
-              << fmt(m.foot_skate_stance_cm_s, 1) << " | " << fmt(m.planted_drift_mm, 2) << " | " << fmt(m.path_error_mean_m) << " / "
+              << fmt(m.foot_skate_stance_cm_s, 1) << " | " << fmt(m.planted_drift_mm, 2) << " | "
+              << fmt(m.path_error_mean_m) << " / "
               << fmt(m.path_error_max_m) << " | " << fmt(m.time_s, 1) << " / "
               << fmt(m.expected_time_s, 1) << " | " << fmt(m.pop_ratio, 1) << " | "
               << fmt(100.0f * m.ik_failure_fraction, 1) << " % | " << m.leg_collision_ticks
