@@ -766,6 +766,9 @@ Section findings_section(const Bytes& frozen) {
   row("fps = 1.5e20; was: the first tick never returned (libFuzzer timeout in "
       "`advance_path()`)",
       "FuzzRegressionAsset.AbsurdFrameRate", [&](Bytes& b) { put_f32(b, l.fps, 1.4979e20f); });
+  row("fps = 2.2e-38; was: NaN turn parameter after the first tick (the cycle's duration "
+      "frame_count / fps was infinite)",
+      "FuzzRegressionAsset.TinyFrameRate", [&](Bytes& b) { put_f32(b, l.fps, 2.2040519e-38f); });
   {
     auto asset = read_motion_asset(frozen, kAssetSource);
     auto index = ParamIndex::build(*asset);

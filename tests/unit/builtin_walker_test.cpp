@@ -893,6 +893,14 @@ TEST(BuiltinWalkerOptions, RejectsNonPositiveFps) {
   expect_rejected(o, "fps");
 }
 
+// Below 1 fps a cycle is not a walk (and a tiny fps made the cycle's
+// duration infinite: a fuzz finding in the asset loader).
+TEST(BuiltinWalkerOptions, RejectsFpsBelowOne) {
+  WalkerOptions o;
+  o.fps = 0.5f;
+  expect_rejected(o, "WalkerOptions.fps must be in [1, 1000]");
+}
+
 TEST(BuiltinWalkerOptions, RejectsNanFps) {
   WalkerOptions o;
   o.fps = std::numeric_limits<float>::quiet_NaN();

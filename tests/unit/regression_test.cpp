@@ -246,12 +246,29 @@ TEST(FuzzRegressionAsset, BoxWhoseGridCountWrapsToZeroIn64Bits) {
 // loader accepted any finite, positive fps; at fps = 1.5e20 a tick advanced
 // the cycle by ~1e18 frames, and advance_path()'s per-cycle loop ran for
 // ever (u1 -= N no longer changed u1). Cycle::validate() now requires fps in
-// (0, 1000].
+// [1, 1000] (the lower bound: the next finding).
 TEST(FuzzRegressionAsset, AbsurdFrameRate) {
   Bytes b = frozen_bytes();
   put_f32(b, local_offset(b, 0, 0) - 8, 1.4979e20f);  // fps (then frame count, then locals)
   reseal(b);
-  expect_rejected(b, "cycle fps must be in (0, 1000]");
+  expect_rejected(b, "cycle fps must be in [1, 1000]");
+}
+
+// Finding 12 (gait_fuzz_asset, session 4: "non-finite deformation parameters
+// after tick"). The loader accepted any fps in (0, 1000]; at fps = 2.2e-38
+// the cycle's duration (frame_count / fps) is infinite, and the Controller's
+// turn per cycle became NaN on the first tick (fps 1e-10 and 1e-30 did the
+// same on the fuzzer's asset; 1e-3 walked). Refused at load now.
+TEST(FuzzRegressionAsset, TinyFrameRate) {
+  Bytes b = frozen_bytes();
+  for (float fps : {2.2040519e-38f, 1e-30f, 0.5f}) {
+    put_f32(b, local_offset(b, 0, 0) - 8, fps);
+    reseal(b);
+    expect_rejected(b, "cycle fps must be in [1, 1000]");
+  }
+  put_f32(b, local_offset(b, 0, 0) - 8, 1.0f);  // the bound itself loads and walks
+  reseal(b);
+  expect_loads_and_runs(b);
 }
 
 // Finding 5 (found while fixing finding 4, then covered by gait_fuzz_

@@ -976,10 +976,10 @@ Status WalkerOptions::validate() const {
     return {StatusCode::kOutOfRange,
             "WalkerOptions.frames must be in [8, 1000], got " +
                 std::to_string(frames)};
-  if (!(fps > 0.0f && fps <= 1000.0f))
+  if (!(fps >= 1.0f && fps <= 1000.0f))
     return {
         StatusCode::kOutOfRange,
-        "WalkerOptions.fps must be in (0, 1000], got " + std::to_string(fps)};
+        "WalkerOptions.fps must be in [1, 1000], got " + std::to_string(fps)};
   if (!(height >= 0.5f && height <= 2.5f))
     return {StatusCode::kOutOfRange,
             "WalkerOptions.height must be in [0.5, 2.5] m, got " +

@@ -25,8 +25,11 @@ float Cycle::cycle_length() const {
 Status Cycle::validate() const {
   GAIT_RETURN_IF_ERROR(skeleton.validate());
   GAIT_RETURN_IF_ERROR(legs.validate(skeleton));
-  if (!(fps > 0.0f) || !(fps <= 1000.0f))  // a huge fps hung advance_path (fuzz finding)
-    return {StatusCode::kInvalidArgument, "cycle fps must be in (0, 1000]"};
+  // Bounded both ways (fuzz findings): a huge fps hung advance_path, and a
+  // tiny one (2.2e-38) made the cycle's duration frame_count / fps overflow
+  // to infinity, and the turn per cycle NaN (infinity x 0).
+  if (!(fps >= 1.0f) || !(fps <= 1000.0f))
+    return {StatusCode::kInvalidArgument, "cycle fps must be in [1, 1000]"};
   if (frame_count < 4)
     return {StatusCode::kInvalidArgument,
             "cycle needs at least 4 frames, has " + std::to_string(frame_count)};

@@ -13,7 +13,7 @@ namespace gait {
 struct WalkerOptions {
   // One cycle, like the paper's clip; [8, 1000].
   int frames = 37;
-  // 37 frames at 30 fps = 1.23 s, a slow walk (~98 steps/min); (0, 1000].
+  // 37 frames at 30 fps = 1.23 s, a slow walk (~98 steps/min); [1, 1000].
   float fps = 30.0f;
   // Standing height (m); [0.5, 2.5]. Every length and the speed scale with
   // it, the angles do not.

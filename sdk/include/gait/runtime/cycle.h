@@ -25,7 +25,7 @@ const char* foot_phase_name(FootPhase phase);  // "Flying", "Landing", ...
 struct Cycle {
   Skeleton skeleton;
   LegMap legs;
-  float fps = 30.0f;
+  float fps = 30.0f;  // [1, 1000] (validate())
   int frame_count = 0;  // N; frame N is frame 0 of the next cycle
   // N * joint_count locals, frame-major. The skeleton's root joints are
   // expressed relative to the root frame T(root[i]) of their frame, so a pose
