@@ -136,9 +136,11 @@ run_one() {
   [[ -f ${stats[0]} ]] || stats=("$logs/driver.log")
   execs=$(grep -ho 'stat::number_of_executed_units: *[0-9]*' "${stats[@]}" |
           awk '{s += $2} END {print s + 0}')
-  local line
+  # On a failure, name the log(s) with the report (any worker's).
+  local line bad
+  bad=$(grep -lE 'ERROR: |runtime error:|FUZZ ORACLE FAILED' "$logs"/*.log | tr '\n' ' ' || true)
   line=$(printf '%-22s %10s runs  %6ss  %s' "$h" "$execs" "$((SECONDS - start))" \
-         "$([[ $rc -eq 0 ]] && echo ok || echo "FAILED (see $logs/fuzz-0.log)")")
+         "$([[ $rc -eq 0 ]] && echo ok || echo "FAILED (see ${bad:-$logs/driver.log})")")
   echo "$line"
   echo "$line" >"$logs/summary"
   echo "$rc" >"$logs/rc"
