@@ -339,11 +339,7 @@ TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
                                  make_sample({0.9375f, 0.0f, 0.0f, 0.0f}, 1.0f)});
   ASSERT_NE(asset, nullptr);
   const ParamQuery q{{1.0f, 0.0f, 0.0f, 0.0f}};
-  ParamMatch m;
-  const auto k2 = build_or_die(asset);
-  ASSERT_NE(k2, nullptr);
-  ASSERT_TRUE(k2->find(q, &m).ok());
-  EXPECT_EQ(m.sample, 1);
+  EXPECT_EQ(sample_chosen(asset, {}, q), 1);
   ParamIndexOptions nearest_only;
   nearest_only.k = 1;
   EXPECT_EQ(sample_chosen(asset, nearest_only, q), 0);
