@@ -128,7 +128,8 @@ run_one() {
     nice -n 10 "$BUILD/tests/fuzz/$h" "${args[@]}" "$corpus" "$BUILD/tests/fuzz/seeds/${SEEDS[$h]}" \
       >"$logs/driver.log" 2>&1 ) || rc=$?
   # A crash in the worker shows in its log even if the driver exits 0.
-  if grep -qE 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)|runtime error:|FUZZ ORACLE FAILED|SUMMARY: ' "$logs"/*.log; then
+  local report='ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer)|runtime error:|FUZZ ORACLE FAILED|SUMMARY: '
+  if grep -qE "$report" "$logs"/*.log; then
     [[ $rc -eq 0 ]] && rc=1
   fi
   # The worker's log (the driver's repeats it); without -jobs, the driver's.
@@ -138,7 +139,7 @@ run_one() {
           awk '{s += $2} END {print s + 0}')
   # On a failure, name the log(s) with the report (any worker's).
   local line bad
-  bad=$(grep -lE 'ERROR: |runtime error:|FUZZ ORACLE FAILED' "$logs"/*.log | tr '\n' ' ' || true)
+  bad=$(grep -lE "$report" "$logs"/*.log | tr '\n' ' ' || true)
   line=$(printf '%-22s %10s runs  %6ss  %s' "$h" "$execs" "$((SECONDS - start))" \
          "$([[ $rc -eq 0 ]] && echo ok || echo "FAILED (see ${bad:-$logs/driver.log})")")
   echo "$line"

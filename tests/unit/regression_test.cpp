@@ -68,6 +68,9 @@ size_t local_offset(const Bytes& b, int frame, int joint) {
   return at + 40 * (static_cast<size_t>(frame) * joints + joint);
 }
 
+// Writes the cycle's fps (stored just before the frame count and the locals).
+void put_fps(Bytes& b, float fps) { put_f32(b, local_offset(b, 0, 0) - 8, fps); }
+
 // The frozen asset with one local transform component replaced (component
 // 0..9 as above), resealed.
 Bytes with_local(int frame, int joint, int component, float value) {
@@ -249,7 +252,7 @@ TEST(FuzzRegressionAsset, BoxWhoseGridCountWrapsToZeroIn64Bits) {
 // [1, 1000] (the lower bound: the next finding).
 TEST(FuzzRegressionAsset, AbsurdFrameRate) {
   Bytes b = frozen_bytes();
-  put_f32(b, local_offset(b, 0, 0) - 8, 1.4979e20f);  // fps (then frame count, then locals)
+  put_fps(b, 1.4979e20f);
   reseal(b);
   expect_rejected(b, "cycle fps must be in [1, 1000]");
 }
@@ -262,11 +265,11 @@ TEST(FuzzRegressionAsset, AbsurdFrameRate) {
 TEST(FuzzRegressionAsset, TinyFrameRate) {
   Bytes b = frozen_bytes();
   for (float fps : {2.2040519e-38f, 1e-30f, 0.5f}) {
-    put_f32(b, local_offset(b, 0, 0) - 8, fps);
+    put_fps(b, fps);
     reseal(b);
     expect_rejected(b, "cycle fps must be in [1, 1000]");
   }
-  put_f32(b, local_offset(b, 0, 0) - 8, 1.0f);  // the bound itself loads and walks
+  put_fps(b, 1.0f);  // the bound itself loads and walks
   reseal(b);
   expect_loads_and_runs(b);
 }
