@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 #include <vector>
 
 #include "gait/core/clip.h"
@@ -46,6 +50,33 @@ TEST(Math, YawConventionFacesPlusZ) {
   EXPECT_NEAR(v.y, 0.0f, 1e-6f);
   EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-5f);
   EXPECT_NEAR(wrap_angle(-0.5f), -0.5f, 1e-6f);
+}
+
+// fmod_frames() skips the library call on the phases a tick passes; it must
+// give std::fmod's bits everywhere (the run time's outputs are compared
+// byte for byte across changes), and circular_span() must land in [0, n).
+TEST(Math, FmodFramesIsStdFmodBitForBit) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float n = 37.0f;
+  std::vector<float> us = {0.0f, -0.0f, n, -n, 2.0f * n, -2.0f * n, std::nextafter(n, 0.0f),
+                           std::nextafter(2.0f * n, 0.0f), std::nextafter(n, inf), 1e9f, -1e9f,
+                           inf, -inf, std::numeric_limits<float>::quiet_NaN(), 1e-40f};
+  for (int i = -400; i <= 400; ++i) us.push_back(i * 0.37f);
+  for (float u : us) {
+    const float want = std::fmod(u, n), got = fmod_frames(u, n);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << u;
+    } else {
+      EXPECT_EQ(std::bit_cast<uint32_t>(got), std::bit_cast<uint32_t>(want)) << u;
+    }
+  }
+  for (int i = -100; i <= 100; ++i) {
+    const float d = circular_span(3.5f, 0.9f * i, n);
+    EXPECT_GE(d, 0.0f) << i;
+    EXPECT_LT(d, n) << i;
+    EXPECT_NEAR(std::remainder(3.5f + d - 0.9f * i, n), 0.0f, 1e-4f) << i;
+  }
+  EXPECT_FLOAT_EQ(circular_span(30.0f, 2.0f, n), 9.0f);  // forward across the seam
 }
 
 TEST(Fk, ChainBendsAboutParent) {

@@ -94,21 +94,6 @@ inline void store_tr(Transform& out, __m128 t, __m128 r) {
 }
 #endif
 
-// std::fmod(u, n) for n > 0, bit-identical (fmod is exact, and so is u - n
-// for u in [n, 2n)), without the library call for the phases a tick passes:
-// already in (-n, n), or at most one cycle ahead.
-float fmod_frames(float u, float n) {
-  if (std::abs(u) < n) return u;
-  if (u >= n && u < 2.0f * n) return u - n;
-  return std::fmod(u, n);
-}
-
-float circular_span(float from, float to, float n) {
-  float d = fmod_frames(to - from, n);
-  if (d < 0.0f) d += n;
-  return d;
-}
-
 float approach(float value, float target, float alpha, float max_step) {
   const float step = std::clamp((target - value) * alpha, -max_step, max_step);
   return value + step;
@@ -784,21 +769,27 @@ void Controller::compute_pose() {
     fk[s].foot = model_[l.foot];
     fk[s].tip = g.tip != kNoJoint ? model_[g.tip].translation : model_[l.foot].translation;
     in[s].phase = phases_u_ == u_ ? phases_[s] : phase_state(*asset_, side, u_);
-    FootLock lock;
-    if (in[s].phase.phase == FootPhase::kLanding) {
-      // Predict where the foot will plant: the FK foot at the start of
-      // Supporting, with the parameters held.
-      PathState ahead = path_;
-      advance_path(c, params_, u_, u_ + in[s].phase.frames_to_support, &ahead);
-      lock = fk_lock_at(side, ahead, params_, u_ + in[s].phase.frames_to_support);
-    } else if (locked_[s]) {
-      lock = locks_[s];
+    if (in[s].phase.phase == FootPhase::kFlying) {
+      // A Flying foot's goal is its FK pose (foot_target() reads no lock):
+      // the FK foot stands in, nothing is sampled.
+      in[s].lock = {model_[l.foot].translation, model_[l.foot].rotation, model_[l.foot].rotation};
     } else {
-      lock = fk_lock_at(side, root_, u_);  // root_ is the root at (path_, u_)
+      FootLock lock;
+      if (in[s].phase.phase == FootPhase::kLanding) {
+        // Predict where the foot will plant: the FK foot at the start of
+        // Supporting, with the parameters held.
+        PathState ahead = path_;
+        advance_path(c, params_, u_, u_ + in[s].phase.frames_to_support, &ahead);
+        lock = fk_lock_at(side, ahead, params_, u_ + in[s].phase.frames_to_support);
+      } else if (locked_[s]) {
+        lock = locks_[s];
+      } else {
+        lock = fk_lock_at(side, root_, u_);  // root_ is the root at (path_, u_)
+      }
+      // Into root space, where the pose lives.
+      in[s].lock = {transform_point(inv_root, lock.position),
+                    glm::normalize(inv_root.rotation * lock.rotation), lock.source_rotation};
     }
-    // Into root space, where the pose lives.
-    in[s].lock = {transform_point(inv_root, lock.position),
-                  glm::normalize(inv_root.rotation * lock.rotation), lock.source_rotation};
     in[s].fk_source_rotation = model_[l.foot].rotation;
     in[s].tip_local = g.tip != kNoJoint
                           ? glm::conjugate(model_[l.foot].rotation) *
@@ -857,9 +848,10 @@ void Controller::compute_pose() {
   }
   // Lower the body by the pelvis drop.
   if (rep.pelvis_drop > 0.0f) {
+    const float drop = rep.pelvis_drop;
     for (int k = 0; k < j; ++k) {
-      model_[k].translation.y -= rep.pelvis_drop;
-      if (c.skeleton.parents[k] == kNoJoint) local_[k].translation.y -= rep.pelvis_drop;
+      model[k].translation.y -= drop;
+      if (parents[k] == kNoJoint) local[k].translation.y -= drop;
     }
   }
   write_legs(rep.leg, scratch, rep.pelvis_drop > 0.0f ? rep.pelvis_drop : 0.0f);

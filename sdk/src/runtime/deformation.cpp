@@ -23,15 +23,6 @@ RootFrame sample_root(const Cycle& c, float u) {
 
 namespace {
 
-// std::fmod(u, n) for n > 0, bit-identical (fmod is exact, and so is u - n
-// for u in [n, 2n)), without the library call for the phases the run time
-// passes: already in (-n, n), or at most one cycle ahead.
-float fmod_frames(float u, float n) {
-  if (std::abs(u) < n) return u;
-  if (u >= n && u < 2.0f * n) return u - n;
-  return std::fmod(u, n);
-}
-
 // One step inside a single cycle: 0 <= u0 <= u1 <= N.
 void advance_within(const Cycle& c, const DeformParams& p, float u0, float u1,
                     PathState* path) {

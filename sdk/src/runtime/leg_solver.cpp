@@ -32,13 +32,6 @@ float smoothstep(float x) {
   return x * x * (3.0f - 2.0f * x);
 }
 
-// Frames from `from` forward to `to` on a circle of n frames.
-float circular_span(float from, float to, float n) {
-  float d = std::fmod(to - from, n);
-  if (d < 0.0f) d += n;
-  return d;
-}
-
 // Departing: the toe stays where it was planted (horizontally) while the
 // foot turns about it as the animation raises the heel; the toe follows the
 // animation's height. The planted-to-FK offset of the toe is released when
@@ -74,7 +67,7 @@ FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk
 PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
   const Cycle& c = asset.cycle();
   const float n = static_cast<float>(c.frame_count);
-  float w = std::fmod(u, n);
+  float w = fmod_frames(u, n);
   if (w < 0.0f) w += n;
   const FootTimeline& t = asset.timeline(s);
   PhaseState st;

@@ -95,6 +95,23 @@ inline float wrap_angle(float a) {
   return a - kPi;
 }
 
+// std::fmod(u, n) for n > 0, bit-identical (fmod is exact, and so is u - n
+// for u in [n, 2n)), without the library call for the phases the run time
+// passes: already in (-n, n), or at most one cycle ahead. NaN and infinity
+// take std::fmod too.
+inline float fmod_frames(float u, float n) {
+  if (std::abs(u) < n) return u;
+  if (u >= n && u < 2.0f * n) return u - n;
+  return std::fmod(u, n);
+}
+
+// Frames from `from` forward to `to` on a circle of n > 0 frames.
+inline float circular_span(float from, float to, float n) {
+  float d = fmod_frames(to - from, n);
+  if (d < 0.0f) d += n;
+  return d;
+}
+
 // Rotates a ground-plane vector (x, z) by a yaw about +Y.
 inline Vec2 rotate_xz(const Vec2& v, float yaw) {
   const float c = std::cos(yaw), s = std::sin(yaw);
