@@ -102,10 +102,8 @@ void BM_QualitySample(benchmark::State& state) {
 }
 BENCHMARK(BM_QualitySample);
 
-void BM_ControllerTick(benchmark::State& state) {
-  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30));
-  static std::shared_ptr<const ParamIndex> idx65 = index_for(walker_cycle(65));
-  auto idx = state.range(0) == 30 ? idx30 : idx65;
+// One character from standing, asked to walk a slow circle at 1.1 m/s.
+void tick_circle(benchmark::State& state, const std::shared_ptr<const ParamIndex>& idx) {
   auto ctl = std::move(Controller::create(idx).value());
   float t = 0.0f;
   for (auto _ : state) {
@@ -115,7 +113,23 @@ void BM_ControllerTick(benchmark::State& state) {
   }
   state.counters["joints"] = static_cast<double>(ctl->joint_count());
 }
+
+void BM_ControllerTick(benchmark::State& state) {
+  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30));
+  static std::shared_ptr<const ParamIndex> idx65 = index_for(walker_cycle(65));
+  tick_circle(state, state.range(0) == 30 ? idx30 : idx65);
+}
 BENCHMARK(BM_ControllerTick)->Arg(30)->Arg(65);
+
+// The same ticks, exactly 3,000 of them (50 s of walking), so that the
+// instructions they run can be counted and compared across machines and
+// changes: scripts/tick_instructions.sh (callgrind). Its time is one run,
+// not a measurement; read BM_ControllerTick/30 for that.
+void BM_ControllerTickFixed(benchmark::State& state) {
+  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30));
+  tick_circle(state, idx30);
+}
+BENCHMARK(BM_ControllerTickFixed)->Iterations(3000);
 
 // The same tick with every extra joint animated (none is sampled only once).
 void BM_ControllerTickAnimated(benchmark::State& state) {
