@@ -54,7 +54,8 @@ TEST(Math, YawConventionFacesPlusZ) {
 
 // fmod_frames() skips the library call on the phases a tick passes; it must
 // give std::fmod's bits everywhere (the run time's outputs are compared
-// byte for byte across changes), and circular_span() must land in [0, n).
+// byte for byte across changes), and circular_span() must go forward, in
+// [0, n] (n itself when `to` is a hair behind `from`: -1e-9 + n rounds to n).
 TEST(Math, FmodFramesIsStdFmodBitForBit) {
   const float inf = std::numeric_limits<float>::infinity();
   const float n = 37.0f;
@@ -73,10 +74,11 @@ TEST(Math, FmodFramesIsStdFmodBitForBit) {
   for (int i = -100; i <= 100; ++i) {
     const float d = circular_span(3.5f, 0.9f * i, n);
     EXPECT_GE(d, 0.0f) << i;
-    EXPECT_LT(d, n) << i;
+    EXPECT_LE(d, n) << i;
     EXPECT_NEAR(std::remainder(3.5f + d - 0.9f * i, n), 0.0f, 1e-4f) << i;
   }
   EXPECT_FLOAT_EQ(circular_span(30.0f, 2.0f, n), 9.0f);  // forward across the seam
+  EXPECT_EQ(circular_span(5.0f, 5.0f, n), 0.0f);
 }
 
 TEST(Fk, ChainBendsAboutParent) {
