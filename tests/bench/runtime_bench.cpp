@@ -72,6 +72,12 @@ std::shared_ptr<const ParamIndex> index_for(const Cycle& c) {
   return *ParamIndex::build(b->asset);
 }
 
+// The index of the 30-joint walker, shared by the benchmarks that tick it.
+const std::shared_ptr<const ParamIndex>& index30() {
+  static const std::shared_ptr<const ParamIndex> idx = index_for(cycle30());
+  return idx;
+}
+
 void BM_Bake(benchmark::State& state) {
   const Cycle& c = cycle30();
   BakeOptions o;
@@ -115,9 +121,8 @@ void tick_circle(benchmark::State& state, const std::shared_ptr<const ParamIndex
 }
 
 void BM_ControllerTick(benchmark::State& state) {
-  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30));
   static std::shared_ptr<const ParamIndex> idx65 = index_for(walker_cycle(65));
-  tick_circle(state, state.range(0) == 30 ? idx30 : idx65);
+  tick_circle(state, state.range(0) == 30 ? index30() : idx65);
 }
 BENCHMARK(BM_ControllerTick)->Arg(30)->Arg(65);
 
@@ -126,8 +131,7 @@ BENCHMARK(BM_ControllerTick)->Arg(30)->Arg(65);
 // changes: scripts/tick_instructions.sh (callgrind). Its time is one run,
 // not a measurement; read BM_ControllerTick/30 for that.
 void BM_ControllerTickFixed(benchmark::State& state) {
-  static std::shared_ptr<const ParamIndex> idx30 = index_for(walker_cycle(30));
-  tick_circle(state, idx30);
+  tick_circle(state, index30());
 }
 BENCHMARK(BM_ControllerTickFixed)->Iterations(3000);
 
@@ -148,7 +152,7 @@ void BM_ControllerTickAnimated(benchmark::State& state) {
 BENCHMARK(BM_ControllerTickAnimated)->Arg(30)->Arg(65);
 
 void BM_ControllerBatch(benchmark::State& state) {
-  static std::shared_ptr<const ParamIndex> idx = index_for(cycle30());
+  const std::shared_ptr<const ParamIndex>& idx = index30();
   const int n = static_cast<int>(state.range(0));
   std::vector<std::unique_ptr<Controller>> ctls;
   for (int i = 0; i < n; ++i) ctls.push_back(std::move(Controller::create(idx).value()));
