@@ -79,6 +79,9 @@ TEST(Math, FmodFramesIsStdFmodBitForBit) {
   }
   EXPECT_FLOAT_EQ(circular_span(30.0f, 2.0f, n), 9.0f);  // forward across the seam
   EXPECT_EQ(circular_span(5.0f, 5.0f, n), 0.0f);
+  EXPECT_EQ(wrap_frames(-1.0f, n), 36.0f);
+  EXPECT_EQ(wrap_frames(40.0f, n), 3.0f);
+  EXPECT_EQ(wrap_frames(-1e-9f, n), n);  // the closed end
 }
 
 TEST(Fk, ChainBendsAboutParent) {

@@ -349,8 +349,7 @@ FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParam
 FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
   const Cycle& c = asset_->cycle();
   const int n = c.frame_count;
-  float w = fmod_frames(u, static_cast<float>(n));
-  if (w < 0.0f) w += n;
+  const float w = wrap_frames(u, static_cast<float>(n));
   const int i0 = std::min(static_cast<int>(w), n - 1);
   const int i1 = (i0 + 1) % n;
   const int foot = c.legs.leg(s).foot;

@@ -57,8 +57,7 @@ void advance_path(const Cycle& c, const DeformParams& p, float u0, float u1,
 Transform root_transform(const Cycle& c, const DeformParams& p, const PathState& path,
                          float u) {
   const float n = static_cast<float>(c.frame_count);
-  u = fmod_frames(u, n);
-  if (u < 0.0f) u += n;
+  u = wrap_frames(u, n);
   const RootFrame r = sample_root(c, u);
   Transform t;
   t.translation = Vec3(path.position.x, 0.0f, path.position.y);

@@ -67,8 +67,7 @@ FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk
 PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
   const Cycle& c = asset.cycle();
   const float n = static_cast<float>(c.frame_count);
-  float w = fmod_frames(u, n);
-  if (w < 0.0f) w += n;
+  const float w = wrap_frames(u, n);
   const FootTimeline& t = asset.timeline(s);
   PhaseState st;
   // Phase boundaries are whole frames; the phase at u is that of floor(u).

@@ -105,12 +105,16 @@ inline float fmod_frames(float u, float n) {
   return std::fmod(u, n);
 }
 
-// Frames from `from` forward to `to` on a circle of n > 0 frames.
-inline float circular_span(float from, float to, float n) {
-  float d = fmod_frames(to - from, n);
-  if (d < 0.0f) d += n;
-  return d;
+// A frame position u brought onto the cycle of n > 0 frames: in [0, n]
+// (n itself for a u a hair below 0, where -tiny + n rounds to n).
+inline float wrap_frames(float u, float n) {
+  float w = fmod_frames(u, n);
+  if (w < 0.0f) w += n;
+  return w;
 }
+
+// Frames from `from` forward to `to` on a circle of n > 0 frames.
+inline float circular_span(float from, float to, float n) { return wrap_frames(to - from, n); }
 
 // Rotates a ground-plane vector (x, z) by a yaw about +Y.
 inline Vec2 rotate_xz(const Vec2& v, float yaw) {
