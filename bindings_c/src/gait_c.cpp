@@ -891,8 +891,8 @@ GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
                        "gait_controller_desc.mode is not a gait_controller_mode: " +
                            std::to_string(static_cast<int>(desc->mode)));
     gait::ControllerSettings s;
-    s.mode = desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B0   ? gait::ControllerMode::kBaselineB0
-             : desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B1 ? gait::ControllerMode::kBaselineB1
+    s.mode = desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B0   ? gait::ControllerMode::kPlaybackNoRepair
+             : desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B1 ? gait::ControllerMode::kDeformNoRepair
                                                               : gait::ControllerMode::kGait;
     if (!finite(desc->max_speed) || desc->max_speed < 0.0f)
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
@@ -1058,7 +1058,7 @@ GAIT_API gait_result gait_controller_get_state(const gait_controller* controller
     s.facing = gait::yaw_of(c.root_transform().rotation);
     s.speed = c.speed();
     s.stopping_distance = c.stopping_distance();
-    s.cycle_phase = c.phase();
+    s.cycle_phase = c.cycle_frame();
     const gait::DeformParams& p = c.params();
     s.params = {p.turn, p.stride, p.facing, p.cadence};
     s.quality = c.quality();

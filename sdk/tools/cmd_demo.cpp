@@ -75,9 +75,9 @@ void add_demo(CLI::App& app, int* exit_code) {
       const double follow_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       FollowOptions bo;
-      bo.controller.mode = ControllerMode::kBaselineB0;
+      bo.controller.mode = ControllerMode::kPlaybackNoRepair;
       Result<FollowResult> b0 = simulate_follow(*index, path, bo);
-      bo.controller.mode = ControllerMode::kBaselineB1;
+      bo.controller.mode = ControllerMode::kDeformNoRepair;
       Result<FollowResult> b1 = simulate_follow(*index, path, bo);
       for (const auto* r : {&g, &b0, &b1})
         if (!r->ok()) return r->status();

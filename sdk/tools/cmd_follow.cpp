@@ -89,9 +89,9 @@ void add_follow(CLI::App& app, int* exit_code) {
     fo.record = !exp->empty();
     Result<FollowResult> g = simulate_follow(*index, *spec, fo);
     FollowOptions bo;
-    bo.controller.mode = ControllerMode::kBaselineB0;
+    bo.controller.mode = ControllerMode::kPlaybackNoRepair;
     Result<FollowResult> b0 = simulate_follow(*index, *spec, bo);
-    bo.controller.mode = ControllerMode::kBaselineB1;
+    bo.controller.mode = ControllerMode::kDeformNoRepair;
     Result<FollowResult> b1 = simulate_follow(*index, *spec, bo);
     for (const auto* r : {&g, &b0, &b1})
       if (!r->ok()) {

@@ -56,8 +56,8 @@ void add_suite(CLI::App& app, int* exit_code) {
       row["scenario"] = spec.name;
       const std::pair<const char*, ControllerMode> methods[] = {
           {"Gait", ControllerMode::kGait},
-          {"B0", ControllerMode::kBaselineB0},
-          {"B1", ControllerMode::kBaselineB1}};
+          {"B0", ControllerMode::kPlaybackNoRepair},
+          {"B1", ControllerMode::kDeformNoRepair}};
       for (const auto& [name, mode] : methods) {
         FollowOptions fo;
         fo.controller.mode = mode;

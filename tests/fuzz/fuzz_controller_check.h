@@ -28,8 +28,8 @@ inline void check_controller(const Controller& c, const char* where) {
           "non-finite deformation parameters", w);
   require(std::isfinite(c.quality()), "non-finite quality", w);
   const float n = static_cast<float>(c.asset().cycle().frame_count);
-  require(c.phase() >= 0.0f && c.phase() < n, "phase outside [0, N)",
-          w + ": " + std::to_string(c.phase()));
+  require(c.cycle_frame() >= 0.0f && c.cycle_frame() < n, "phase outside [0, N)",
+          w + ": " + std::to_string(c.cycle_frame()));
   require(std::isfinite(c.position().x) && std::isfinite(c.position().y),
           "non-finite position", w);
   require(std::isfinite(c.path_heading()), "non-finite path heading", w);

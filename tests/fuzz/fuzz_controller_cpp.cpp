@@ -53,7 +53,7 @@ struct Snapshot {
   explicit Snapshot(const gait::Controller& c)
       : position(c.position()),
         heading(c.path_heading()),
-        phase(c.phase()),
+        phase(c.cycle_frame()),
         quality(c.quality()),
         params(c.params()),
         state(c.state()),

@@ -36,8 +36,8 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   for (const PathSpec& spec : standard_scenarios(20)) {
     SCOPED_TRACE(GetParam().name + " / " + spec.name);
     const FollowMeasures g = run(*index, spec, ControllerMode::kGait);
-    const FollowMeasures b0 = run(*index, spec, ControllerMode::kBaselineB0);
-    const FollowMeasures b1 = run(*index, spec, ControllerMode::kBaselineB1);
+    const FollowMeasures b0 = run(*index, spec, ControllerMode::kPlaybackNoRepair);
+    const FollowMeasures b1 = run(*index, spec, ControllerMode::kDeformNoRepair);
     ++scenarios;
     // Every scenario arrives, the strafe too (the controller gives up facing
     // for velocity where the quality space has no sideways walk).

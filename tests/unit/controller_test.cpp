@@ -80,7 +80,7 @@ TEST(Controller, RefusesNonFiniteAndNegativeInputWithoutChangingState) {
   MAKE_CONTROLLER(c);
   for (int i = 0; i < 30; ++i) ASSERT_TRUE(c->tick(1.0f / 60, {0.0f, 1.0f}, 0.0f).ok());
   const Vec2 before = c->position();
-  const float phase = c->phase();
+  const float phase = c->cycle_frame();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   EXPECT_EQ(c->tick(nan, {0, 1}, 0).code(), StatusCode::kInvalidArgument);
@@ -91,7 +91,7 @@ TEST(Controller, RefusesNonFiniteAndNegativeInputWithoutChangingState) {
   EXPECT_EQ(c->tick(0.016f, {0, 1}, nan).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(c->teleport({nan, 0}, 0).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(c->position(), before);
-  EXPECT_EQ(c->phase(), phase);
+  EXPECT_EQ(c->cycle_frame(), phase);
   EXPECT_TRUE(pose_finite(*c));
 }
 

@@ -720,5 +720,94 @@ TEST(ParamIndexBuildTest, KeepsTheAssetAndMapsPointsToSamples) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// find() through a Context: the frame-coherence cache gives find()'s answer.
+
+TEST(ParamIndexContextTest, GivesFindsAnswerAlongASlowlyMovingQuery) {
+  auto asset = make_asset(random_samples(3000, 11));
+  ASSERT_TRUE(asset);
+  auto index = ParamIndex::build(asset);
+  ASSERT_TRUE(index.ok());
+  ParamIndex::Context cx;
+  // A query that drifts by small steps (as a controller's does), with a jump
+  // now and then; every answer must be find()'s.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> step(-0.01f, 0.01f), jump(-2.0f, 2.0f), u(0.0f, 1.0f);
+  Outcome o{1.0f, 0.0f, 0.0f, 0.0f};
+  int reused = 0;
+  for (int i = 0; i < 4000; ++i) {
+    if (u(rng) < 0.01f) {
+      o = {1.0f + jump(rng), 0.3f * jump(rng), jump(rng), 1.5f * jump(rng)};
+    } else {
+      o.speed_along += step(rng);
+      o.speed_across += step(rng);
+      o.turn_rate += step(rng);
+      o.facing_offset += step(rng);
+    }
+    const ParamIndex::Context before = cx;
+    int got = -1;
+    ASSERT_TRUE((*index)->find({o}, &cx, &got).ok());
+    ParamMatch want;
+    ASSERT_TRUE((*index)->find({o}, &want).ok());
+    ASSERT_EQ(got, want.sample) << "query " << i;
+    reused += std::equal(before.key, before.key + 4, cx.key) && before.sample == cx.sample &&
+              before.sample >= 0;
+  }
+  // The cache must have answered a good share of these without a search.
+  EXPECT_GT(reused, 1000);
+}
+
+TEST(ParamIndexContextTest, AcrossTheFacingSeam) {
+  auto asset = make_asset(random_samples(2000, 3));
+  ASSERT_TRUE(asset);
+  auto index = ParamIndex::build(asset);
+  ASSERT_TRUE(index.ok());
+  ParamIndex::Context cx;
+  const float pi = std::numbers::pi_v<float>;
+  for (int i = 0; i <= 400; ++i) {
+    const Outcome o{0.8f, 0.0f, 0.2f, pi - 0.02f + 0.0001f * i};  // crosses +pi
+    int got = -1;
+    ASSERT_TRUE((*index)->find({o}, &cx, &got).ok());
+    ParamMatch want;
+    ASSERT_TRUE((*index)->find({o}, &want).ok());
+    ASSERT_EQ(got, want.sample) << "step " << i;
+  }
+}
+
+TEST(ParamIndexContextTest, ErrorsLeaveTheContextAlone) {
+  auto asset = make_asset(random_samples(200, 9));
+  ASSERT_TRUE(asset);
+  auto index = ParamIndex::build(asset);
+  ASSERT_TRUE(index.ok());
+  ParamIndex::Context cx;
+  int got = -1;
+  ASSERT_TRUE((*index)->find({{1.0f, 0.0f, 0.0f, 0.0f}}, &cx, &got).ok());
+  const ParamIndex::Context kept = cx;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ((*index)->find({{nan, 0.0f, 0.0f, 0.0f}}, &cx, &got).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ((*index)->find({{1.0f, 0.0f, 0.0f, 0.0f}}, nullptr, &got).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ((*index)->find({{1.0f, 0.0f, 0.0f, 0.0f}}, &cx, nullptr).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(cx.sample, kept.sample);
+  EXPECT_TRUE(std::equal(kept.key, kept.key + 4, cx.key));
+  ParamSolution sol;
+  EXPECT_EQ((*index)->solve(1.0f, 0.0f, 0.0f, &cx, nullptr).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ((*index)->solve(nan, 0.0f, 0.0f, &cx, &sol).code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ParamIndexOutcomeTest, SplitsTheSpeedAlongAndAcrossTheFacing) {
+  const Outcome ahead = outcome_of(1.2f, 0.3f, 0.0f);
+  EXPECT_FLOAT_EQ(ahead.speed_along, 1.2f);
+  EXPECT_FLOAT_EQ(ahead.speed_across, 0.0f);
+  EXPECT_FLOAT_EQ(ahead.turn_rate, 0.3f);
+  // Facing 90 degrees left of the travel: the body walks to its right.
+  const Outcome side = outcome_of(1.0f, 0.0f, std::numbers::pi_v<float> / 2);
+  EXPECT_NEAR(side.speed_along, 0.0f, 1e-6f);
+  EXPECT_FLOAT_EQ(side.speed_across, -1.0f);
+  EXPECT_FLOAT_EQ(side.facing_offset, std::numbers::pi_v<float> / 2);
+}
+
 }  // namespace
 }  // namespace gait

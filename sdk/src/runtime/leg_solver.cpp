@@ -6,6 +6,12 @@
 #include "gait/runtime/motion_asset.h"
 #include "gait/runtime/two_bone_ik.h"
 
+// GAIT_NO_SIMD builds the scalar code instead (it gives the same answers).
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(GAIT_NO_SIMD)
+#include <emmintrin.h>
+#define GAIT_LEG_SOLVER_SSE2 1
+#endif
+
 namespace gait {
 namespace {
 
@@ -304,6 +310,102 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
     g = leg_gap(fk, *rep, radii, swing);
   }
   return g.separation;
+}
+
+// Two lower bounds of the distance of two segments settle most pairs: the
+// gap of their bounding boxes, and the distance of their lines
+// (|(a0 - b0) . n| for n normal to both, when they are not near parallel);
+// with a margin far above their rounding (1e-4 m against ~1e-6 m) for legs a
+// metre from the origin. A pair they do not settle gets the closest-point
+// test keep_legs_apart() itself makes, on the same floats, so the answer is
+// the one it would reach.
+bool legs_clear(const LegPose fk[kSideCount], const LegRepair& rep,
+                const float radii[kSideCount][3], int swing, float clearance) {
+  constexpr float kMargin = 1e-4f;  // m
+  // Segment i of leg s is points[s][i] -> points[s][i + 1]. (Read in place:
+  // copies of the points would be stored and reloaded in pieces.)
+  const Vec3* points[kSideCount][4];
+  for (int s = 0; s < kSideCount; ++s) {
+    points[s][0] = &fk[s].upper.translation;
+    points[s][1] = &rep.leg[s].knee;
+    points[s][2] = &rep.leg[s].ankle;
+    points[s][3] = &rep.leg[s].tip;
+  }
+  const int other = 1 - swing;
+  const Vec3* const* sw = points[swing];
+  const Vec3* const* ot = points[other];
+  // The pairs their boxes do not settle, one bit per (x, y) at 3 * x + y.
+  unsigned open = 0;
+#ifdef GAIT_LEG_SOLVER_SSE2
+  {
+    // One swinging segment against the other leg's three at once (lane y is
+    // segment y; lane 3 is unused).
+    auto lo = [&](int c) {
+      return _mm_setr_ps(std::min((*ot[0])[c], (*ot[1])[c]), std::min((*ot[1])[c], (*ot[2])[c]),
+                         std::min((*ot[2])[c], (*ot[3])[c]), 0.0f);
+    };
+    auto hi = [&](int c) {
+      return _mm_setr_ps(std::max((*ot[0])[c], (*ot[1])[c]), std::max((*ot[1])[c], (*ot[2])[c]),
+                         std::max((*ot[2])[c], (*ot[3])[c]), 0.0f);
+    };
+    const __m128 o_lo[3] = {lo(0), lo(1), lo(2)};
+    const __m128 o_hi[3] = {hi(0), hi(1), hi(2)};
+    const __m128 r_other = _mm_setr_ps(radii[other][0], radii[other][1], radii[other][2], 0.0f);
+    const __m128 zero = _mm_setzero_ps();
+    for (int x = 0; x < 3; ++x) {
+      const Vec3& a0 = *sw[x];
+      const Vec3& a1 = *sw[x + 1];
+      __m128 g2 = zero;
+      for (int c = 0; c < 3; ++c) {
+        const __m128 a_lo = _mm_set1_ps(std::min(a0[c], a1[c]));
+        const __m128 a_hi = _mm_set1_ps(std::max(a0[c], a1[c]));
+        const __m128 g = _mm_max_ps(
+            _mm_max_ps(_mm_sub_ps(o_lo[c], a_hi), _mm_sub_ps(a_lo, o_hi[c])), zero);
+        g2 = _mm_add_ps(g2, _mm_mul_ps(g, g));
+      }
+      const __m128 need =
+          _mm_add_ps(_mm_set1_ps(clearance + radii[swing][x] + kMargin), r_other);
+      const int settled = _mm_movemask_ps(_mm_cmpge_ps(g2, _mm_mul_ps(need, need)));
+      open |= static_cast<unsigned>(~settled & 7) << (3 * x);
+    }
+  }
+#else
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      const float need = clearance + radii[swing][x] + kMargin + radii[other][y];
+      float g2 = 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        const float a_lo = std::min((*sw[x])[c], (*sw[x + 1])[c]);
+        const float a_hi = std::max((*sw[x])[c], (*sw[x + 1])[c]);
+        const float b_lo = std::min((*ot[y])[c], (*ot[y + 1])[c]);
+        const float b_hi = std::max((*ot[y])[c], (*ot[y + 1])[c]);
+        const float g = std::max(std::max(b_lo - a_hi, a_lo - b_hi), 0.0f);
+        g2 += g * g;
+      }
+      if (!(g2 >= need * need)) open |= 1u << (3 * x + y);
+    }
+  }
+#endif
+  for (int pair = 0; pair < 9; ++pair) {
+    if (!(open >> pair & 1u)) continue;
+    const int x = pair / 3, y = pair % 3;
+    const Vec3& a0 = *sw[x];
+    const Vec3& a1 = *sw[x + 1];
+    const Vec3& b0 = *ot[y];
+    const Vec3& b1 = *ot[y + 1];
+    const float rx = radii[swing][x], ry = radii[other][y];
+    const float need = clearance + rx + kMargin + ry;
+    const Vec3 d1 = a1 - a0, d2 = b1 - b0;
+    const Vec3 n = glm::cross(d1, d2);
+    const float n2 = glm::dot(n, n);
+    if (n2 > 1e-4f * glm::dot(d1, d1) * glm::dot(d2, d2)) {  // > ~0.6 degrees from parallel
+      const float w = glm::dot(a0 - b0, n);
+      if (w * w >= need * need * n2) continue;
+    }
+    const SegmentClosestPoints cp = closest_points_on_segments(a0, a1, b0, b1);
+    if (std::sqrt(cp.distance_squared) - rx - ry < clearance) return false;
+  }
+  return true;
 }
 
 }  // namespace gait

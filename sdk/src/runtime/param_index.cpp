@@ -154,6 +154,15 @@ Status validate(const ParamIndexOptions& o) {
 
 }  // namespace
 
+Outcome outcome_of(float speed, float turn_rate, float facing) {
+  Outcome o;
+  o.speed_along = speed * std::cos(facing);
+  o.speed_across = -speed * std::sin(facing);
+  o.turn_rate = turn_rate;
+  o.facing_offset = facing;
+  return o;
+}
+
 ParamIndex::~ParamIndex() = default;
 
 void ParamIndex::key_of(const Outcome& o, float out[4]) const {
@@ -186,6 +195,8 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
   p->asset_ = std::move(asset);
   p->options_ = options;
   p->facing_period_ = static_cast<float>(kTwoPi / options.facing_unit);
+  const Cycle& cycle = p->asset_->cycle();
+  p->neutral_speed_ = cycle.cycle_length() / cycle.duration();
   const std::span<const QualitySample> samples = p->asset_->samples();
   int valid = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
@@ -239,16 +250,22 @@ void finish(std::span<ParamMatch> entries, const std::vector<int>& ids,
   }
 }
 
-// The lowest score; ties to the nearer, then to the lower sample index.
-ParamMatch best_of(std::span<const ParamMatch> matches) {
-  ParamMatch best = matches[0];
-  for (const ParamMatch& m : matches.subspan(1))
+// Where the best match is: the lowest score; ties to the nearer, then to
+// the lower sample index. `matches` is not empty.
+size_t best_index(std::span<const ParamMatch> matches) {
+  size_t b = 0;
+  for (size_t i = 1; i < matches.size(); ++i) {
+    const ParamMatch& m = matches[i];
+    const ParamMatch& best = matches[b];
     if (m.score < best.score ||
         (m.score == best.score &&
          (m.distance < best.distance || (m.distance == best.distance && m.sample < best.sample))))
-      best = m;
-  return best;
+      b = i;
+  }
+  return b;
 }
+
+ParamMatch best_of(std::span<const ParamMatch> matches) { return matches[best_index(matches)]; }
 
 }  // namespace
 
@@ -316,6 +333,100 @@ Status ParamIndex::find_brute_force(const ParamQuery& query, ParamMatch* best) c
   const int count = set.count();
   finish(std::span<ParamMatch>(buffer, static_cast<size_t>(count)), ids_, preference_);
   *best = best_of(std::span<const ParamMatch>(buffer, static_cast<size_t>(count)));
+  return Status::Ok();
+}
+
+Status ParamIndex::find(const ParamQuery& query, Context* context, int* sample) const {
+  if (!context || !sample)
+    return {StatusCode::kInvalidArgument, "ParamIndex::find: context and sample are required"};
+  if (!finite_outcome(query.desired))
+    return {StatusCode::kInvalidArgument,
+            "ParamIndex: the desired outcome has a non-finite value"};
+  float key[4];
+  key_of(query.desired, key);
+  Context& cx = *context;
+  if (cx.sample >= 0 && key_distance_sq(key, cx.key) < cx.margin2) {
+    *sample = cx.sample;
+    return Status::Ok();
+  }
+  const int k = options_.k;
+  ParamMatch near[kMaxNeighbours + 1];
+  int count = 0;
+  GAIT_RETURN_IF_ERROR(
+      nearest(query, std::span<ParamMatch>(near, static_cast<size_t>(k) + 1), &count));
+  if (count == 0) return {StatusCode::kInternal, "ParamIndex::find: the tree returned nothing"};
+  const int n = std::min(count, k);
+  const size_t b = best_index(std::span<const ParamMatch>(near, static_cast<size_t>(n)));
+  float lead = count > k ? near[k].distance : std::numeric_limits<float>::infinity();
+  for (int i = 0; i < n; ++i)
+    if (static_cast<size_t>(i) != b) lead = std::min(lead, near[i].score);
+  // Half the lead, less a margin for the rounding of distances (~1e-7 of
+  // their size) and of the key difference.
+  float extent = std::abs(near[b].score) + std::abs(lead);
+  for (float c : key) extent = std::max(extent, std::abs(c));
+  const float margin = 0.5f * (lead - near[b].score) - 1e-4f * (1.0f + extent);
+  cx.sample = near[b].sample;
+  std::copy(key, key + 4, cx.key);
+  cx.margin2 = margin > 0.0f && std::isfinite(margin) ? margin * margin : -1.0f;
+  *sample = near[b].sample;
+  return Status::Ok();
+}
+
+Status ParamIndex::solve(float speed, float turn_rate, float facing, Context* context,
+                         ParamSolution* out) const {
+  if (!out) return {StatusCode::kInvalidArgument, "ParamIndex::solve: out is null"};
+  int sample = -1;
+  GAIT_RETURN_IF_ERROR(find({outcome_of(speed, turn_rate, facing)}, context, &sample));
+  const auto samples = asset_->samples();
+  const QualitySample& q = samples[static_cast<size_t>(sample)];
+  // The sample anchors a neighbourhood the bake found valid: between it and
+  // a grid neighbour that qualifies too, solve for the parameters that give
+  // the desired motion exactly; toward one that does not (or is unknown),
+  // stay on the sample.
+  const ParamBox& box = asset_->box();
+  const Cycle& c = asset_->cycle();
+  const float v0 = neutral_speed_;
+  const float cad = q.params.cadence;
+  DeformParams t = q.params;
+  const float s_exact = cad > 0.0f && v0 > 0.0f ? speed / (cad * v0) : q.params.stride;
+  const float turn_exact = turn_rate * c.duration() / std::max(cad, 1e-3f);
+  float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f};  // turn, stride, facing
+  // Only samples that hold the whole grid have grid neighbours; a loaded box
+  // may claim more points than there are samples, or than an int holds.
+  const double grid =
+      1.0 * box.turn.count * box.stride.count * box.facing.count * box.cadence.count;
+  if (sample < grid && grid <= static_cast<double>(samples.size())) {
+    int idx = sample;
+    const int ic = idx % box.cadence.count;
+    idx /= box.cadence.count;
+    const int ifc = idx % box.facing.count;
+    idx /= box.facing.count;
+    const int is = idx % box.stride.count;
+    const int it = idx / box.stride.count;
+    const ParamAxis* axes[3] = {&box.turn, &box.stride, &box.facing};
+    const int at[3] = {it, is, ifc};
+    for (int axis = 0; axis < 3; ++axis) {
+      const ParamAxis& ax = *axes[axis];
+      if (ax.count < 2) continue;
+      const float step = (ax.max - ax.min) / (ax.count - 1);
+      for (int dir : {-1, 1}) {
+        int nb[3] = {at[0], at[1], at[2]};
+        nb[axis] += dir;
+        if (nb[axis] < 0 || nb[axis] >= ax.count) continue;
+        const QualitySample& n = samples[box.grid_index(nb[0], nb[1], nb[2], ic)];
+        if (!n.valid() || n.quality < options_.min_quality) continue;
+        (dir < 0 ? lo[axis] : hi[axis]) = step;
+      }
+    }
+  }
+  t.turn = std::clamp(turn_exact, q.params.turn - lo[0], q.params.turn + hi[0]);
+  t.stride = std::max(0.0f, std::clamp(s_exact, q.params.stride - lo[1], q.params.stride + hi[1]));
+  t.facing = std::clamp(facing, q.params.facing - lo[2], q.params.facing + hi[2]);
+  out->params = t;
+  out->sample = sample;
+  out->quality = q.quality;
+  out->speed = t.stride * cad * v0;  // what these parameters give
+  out->turn_rate = t.turn * cad / std::max(c.duration(), 1e-3f);
   return Status::Ok();
 }
 

@@ -1,8 +1,10 @@
-// Controller: one character walking where it is steered (DESIGN.md step 8).
-// Each tick takes a desired velocity and heading, finds the nearest valid
-// deformation in the shared ParamIndex, smooths and rate-limits it, advances
-// the cycle, integrates the deformed root, and repairs the feet per phase
-// with locks that carry across cycle boundaries. One Controller per
+// Controller: one character walking where it is steered. Each tick takes a
+// desired velocity and heading, finds the nearest valid deformation in the
+// shared ParamIndex (ParamIndex::solve), smooths and rate-limits it,
+// advances the cycle, integrates the deformed root, samples the pose
+// (pose_sampler.h) and repairs the feet per phase (leg_solver.h) with locks
+// that carry across cycle boundaries. The controller owns the state machine
+// (walking, stopping, standing), the path and the locks. One Controller per
 // character; any number of them share one ParamIndex (and its asset) across
 // threads. tick() does not allocate.
 #pragma once
@@ -18,15 +20,17 @@
 #include "gait/runtime/deformation.h"
 #include "gait/runtime/leg_solver.h"
 #include "gait/runtime/param_index.h"
+#include "gait/runtime/pose_sampler.h"
 
 namespace gait {
 
-// How the controller moves the character. The baselines exist to measure
-// Gait against what engines do by default (DESIGN.md, Measures).
+// How the controller moves the character. The two modes without foot
+// repair are the baselines Gait is measured against (labelled B0 and B1 in
+// reports): what engines do by default, and the deformations alone.
 enum class ControllerMode {
-  kGait,        // nearest valid deformation + per-phase foot locking + IK
-  kBaselineB0,  // playback-rate speed change + yaw steering, no foot repair
-  kBaselineB1,  // the paper's deformations without foot locking (FK feet)
+  kGait,               // nearest valid deformation + per-phase foot locking + IK
+  kPlaybackNoRepair,   // B0: playback-rate speed change + yaw steering, FK feet
+  kDeformNoRepair,     // B1: the paper's deformations, FK feet (no locking, no IK)
 };
 
 struct ControllerSettings {
@@ -100,7 +104,7 @@ class Controller {
   const DeformParams& params() const { return params_; }
   float quality() const { return quality_; }
   LocomotionState state() const { return state_; }
-  float phase() const { return u_; }  // cycle frames in [0, N)
+  float cycle_frame() const { return u_; }  // where in the cycle (frames, [0, N))
   Vec2 position() const { return path_.position; }
   float path_heading() const { return path_.heading; }
   // Current ground speed (m/s) and an estimate of the distance (m) it needs
@@ -125,41 +129,28 @@ class Controller {
   Controller() = default;
   void step(float h, Vec2 velocity, float heading);
   void update_target(Vec2 velocity, float heading);
-  // Nearest valid parameters for a desired speed, turn rate and facing
-  // offset, with the ground speed (m/s) and turn rate (rad/s) they give;
-  // false if the index has no sample.
-  struct Solved {
-    DeformParams params;
-    float quality = -1.0f;
-    float speed = 0.0f;
-    float turn_rate = 0.0f;
-  };
+  // The facing offset is tried as asked and halved up to this many times
+  // (update_target()); each try has its own query context.
   static constexpr int kFacingRetries = 6;
-  // `slot` (< kFacingRetries) picks the cache entry of find_sample().
-  bool solve_target(float speed, float turn_rate, float facing, int slot, Solved* out);
-  // The sample ParamIndex::find() gives for `want`, or -1 if none; reuses
-  // the last answer of `slot` while it provably stays the same.
-  int find_sample(const Outcome& want, int slot);
-  struct QueryCache {
-    float key[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // ParamIndex::key_of() of the query
-    float margin2 = -1.0f;                     // squared key distance it holds for
-    int sample = -1;
-  };
-  QueryCache query_cache_[kFacingRetries];
-  float facing_period_ = 0.0f;  // of the index's key (2 pi / facing_unit)
+  ParamIndex::Context queries_[kFacingRetries];
 
-  // Phases and locks at u_; after a step from (before, u_before) by du
-  // frames, a foot that began Supporting in it locks where it was then.
-  void update_locks(const PathState* before = nullptr, float u_before = 0.0f, float du = 0.0f);
+  // The feet's phases at u_; a foot that is Supporting or Departing and not
+  // yet locked gets bit s of the result (it plants now).
+  unsigned update_phases();
+  // Plants foot s at `lock` (plus the push keep_legs_apart() gave it).
+  void plant(int s, FootLock lock);
+  // Phases and locks at u_: a foot that plants locks where its FK foot is
+  // now (reset, teleport).
+  void update_locks();
+  // Phases and locks after a step from (before, u_before) by du frames: a
+  // foot whose Supporting began within the step locks where its FK foot was
+  // then.
+  void update_locks(const PathState& before, float u_before, float du);
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
   FootLock fk_lock_at(Side s, const Transform& root, float u) const;
   float next_stand_frame(float u) const;
-  // compute_pose(): the solved leg rotations into local_ and model_, after
-  // the body was lowered by `drop` (m). `scratch`: the SSE pass's model and
-  // local transforms, 8 floats per joint each.
-  void write_legs(const LegSolve leg[kSideCount], float* scratch, float drop);
   static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
   std::shared_ptr<const ParamIndex> index_;
@@ -167,9 +158,7 @@ class Controller {
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
   float stand_frames_[2] = {0.0f, 0.0f};
-  bool unit_scale_ = false;  // every local scale of the cycle is exactly 1
-  bool legs_interleave_ = false;  // the leg chains are independent of each other
-  std::vector<uint8_t> animated_;  // per joint: 0 = the same local in every frame
+  std::shared_ptr<const PoseLayout> layout_;  // of asset_'s cycle (immutable)
   // State.
   float u_ = 0.0f;
   PathState path_;

@@ -133,4 +133,14 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
                       const float radii[kSideCount][3], float clearance, int iterations,
                       float soft_start, const Vec3& forward, LegRepair* rep);
 
+// True when keep_legs_apart() would find no capsule of the swinging leg
+// `swing` closer than `clearance` (m) to one of the other leg, so that it
+// would leave `rep` as it is: the same answer, far cheaper in the usual case
+// of legs well apart. The capsules are (hip, knee), (knee, ankle),
+// (ankle, tip) of each leg as solved (fk[s].upper.translation, then
+// rep.leg[s].knee, .ankle, .tip). It changes whenever keep_legs_apart()'s
+// measure does. No allocation.
+bool legs_clear(const LegPose fk[kSideCount], const LegRepair& rep,
+                const float radii[kSideCount][3], int swing, float clearance);
+
 }  // namespace gait

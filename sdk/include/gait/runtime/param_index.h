@@ -16,7 +16,9 @@
 // than the k-th neighbour found), not an approximation.
 //
 // An index is immutable after build() and shared (std::shared_ptr<const>) by
-// any number of controllers on any number of threads.
+// any number of controllers on any number of threads. What a caller keeps
+// from one query to the next (the frame-coherence cache) lives in a
+// caller-owned ParamIndex::Context, never in the index.
 #pragma once
 
 #include <memory>
@@ -55,6 +57,12 @@ struct ParamQuery {
   Outcome desired;  // speed along/across the facing, turn rate, facing offset (any angle)
 };
 
+// The outcome that asks for moving at `speed` (m/s over the ground) with the
+// body `facing` (rad) off the direction of travel, turning at `turn_rate`
+// (rad/s): the speed split along and across the facing direction (a body
+// facing left of the travel walks to its right: speed_across < 0).
+Outcome outcome_of(float speed, float turn_rate, float facing);
+
 struct ParamMatch {
   int sample = -1;       // index into asset.samples()
   float distance = 0.0f; // normalized outcome distance of that sample (key units)
@@ -62,8 +70,27 @@ struct ParamMatch {
                          // + stride_weight * |stride - 1| (lower is better)
 };
 
+// Deformation parameters solved for a desired motion (ParamIndex::solve).
+struct ParamSolution {
+  DeformParams params;
+  int sample = -1;         // the sample the parameters were solved around
+  float quality = 0.0f;    // that sample's quality
+  float speed = 0.0f;      // ground speed the parameters give (m/s)
+  float turn_rate = 0.0f;  // path turn rate they give (rad/s)
+};
+
 class ParamIndex {
  public:
+  // The frame-coherence cache of one stream of queries (a controller keeps
+  // one per query it repeats). Plain data, caller-owned, any number per
+  // index; a default-constructed one is empty. Valid only with the index
+  // that filled it.
+  struct Context {
+    float key[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // key_of() of the last searched query
+    float margin2 = -1.0f;  // squared key distance within which its answer holds
+    int sample = -1;        // that answer (-1: none yet)
+  };
+
   // Largest k, and the capacity of the per-query neighbour list kept on the
   // stack by find().
   static constexpr int kMaxNeighbours = 64;
@@ -99,6 +126,28 @@ class ParamIndex {
   // when the search crosses the +-pi facing seam. Nothing else allocates.
   Status find(const ParamQuery& query, ParamMatch* best) const;
 
+  // The sample find() gives for `query`, through `context`: while the query
+  // is within the context's margin of the last one searched, the answer is
+  // the same without a search. Moving a query by d (key units) changes every
+  // distance and score by at most d, so the answer holds while d is under
+  // half the lead of the best score over the second best among the k, and
+  // over the (k+1)-th nearest distance (the least score a sample from
+  // outside the k can reach; scores are distance + a term >= 0), less a
+  // margin for rounding. Otherwise it searches (allocating as find() does)
+  // and refreshes the context. Errors as find(), and kInvalidArgument when
+  // `context` or `sample` is null; on error the context is left alone.
+  Status find(const ParamQuery& query, Context* context, int* sample) const;
+
+  // The parameters that give a desired ground speed (m/s, >= 0), path turn
+  // rate (rad/s) and facing offset (rad): the sample find() gives for
+  // outcome_of(speed, turn_rate, facing), then, on each grid axis (turn,
+  // stride, facing), the value that gives the motion exactly, kept between
+  // the sample and its grid neighbours that qualify too (toward one that does
+  // not, or off the grid, the sample's own value); cadence stays the
+  // sample's. Errors as find(context); kInvalidArgument when `out` is null.
+  Status solve(float speed, float turn_rate, float facing, Context* context,
+               ParamSolution* out) const;
+
   // Up to `out.size()` nearest qualifying samples, nearest first (ties to the
   // lower sample index); *count gets how many (min(out.size(), size())).
   // `out` may be larger than k; an empty `out` gives *count = 0. Each match
@@ -122,6 +171,7 @@ class ParamIndex {
   ParamIndex() = default;
   // Distance^2 between two keys with the wrapped facing term.
   float key_distance_sq(const float a[4], const float b[4]) const;
+  float neutral_speed_ = 0.0f;  // of the cycle (m/s)
   std::shared_ptr<const MotionAsset> asset_;
   ParamIndexOptions options_;
   std::vector<int> ids_;       // sample index of each tree point
