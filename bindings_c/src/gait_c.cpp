@@ -30,6 +30,7 @@
 #include "gait/offline/leg_map_detect.h"
 #include "gait/runtime/asset_file.h"
 #include "gait/runtime/controller.h"
+#include "gait/runtime/envelope.h"
 #include "gait/runtime/motion_asset.h"
 #include "gait/runtime/param_index.h"
 #include "gait/runtime/path_follower.h"
@@ -42,13 +43,7 @@ struct gait_asset {
   gait_logger logger{};
   std::shared_ptr<const gait::ParamIndex> index;
   gait_index_options options{};  // defaults filled in
-  float neutral_speed = 0.0f;    // m/s
-  float turn_rate_tolerance = 0.0f;
-  float speed_tolerance = 0.0f;
-  float facing_tolerance = 0.0f;
-  float motion_tolerance = 0.0f;
-  // Per sample: 1 when the index holds it. From the asset's allocator.
-  uint8_t* indexed = nullptr;
+  std::optional<gait::Envelope> envelope;  // of `index`
   // The caller's reference plus one per controller (gait_asset_destroy and
   // gait_controller_destroy release them; the last one frees).
   std::atomic<int> refs{1};
@@ -134,7 +129,9 @@ struct Call {
     if (!quiet && logger && logger->func) logger->func(GAIT_LOG_LEVEL_ERROR, text.c_str(), logger->user_data);
     return r;
   }
-  gait_result fail(const Status& s) const { return fail(to_result(s.code()), s.message()); }
+  gait_result fail(const Status& s, bool quiet = false) const {
+    return fail(to_result(s.code()), s.message(), quiet);
+  }
 
   void log(gait_log_level level, const char* format, ...) const
 #if defined(__GNUC__)
@@ -225,10 +222,7 @@ void destroy_with(T* p) {
   hook_free(a, p);
 }
 
-void destroy_asset(gait_asset* a) {
-  hook_free(a->allocator, a->indexed);
-  destroy_with(a);
-}
+void destroy_asset(gait_asset* a) { destroy_with(a); }
 
 void release_asset(gait_asset* a) {
   if (a->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) destroy_asset(a);
@@ -276,6 +270,12 @@ void to_c(const gait::Vec3& v, float out[3]) {
 
 gait_param_axis to_c(const gait::ParamAxis& a) { return {a.min, a.max, a.count}; }
 
+// A range, or {0, 0, 0} when there is none.
+gait_range to_c(const Result<gait::MotionRange>& r) {
+  if (!r.ok()) return {0.0f, 0.0f, 0};
+  return {r->min, r->max, r->sample_count};
+}
+
 // A C box axis, or the default axis when its count is 0.
 gait::ParamAxis from_c(const gait_param_axis& a, const gait::ParamAxis& fallback) {
   if (a.count == 0) return fallback;
@@ -322,10 +322,6 @@ gait_result index_options(const Call& call, const gait_index_options& in, const 
   return GAIT_RESULT_OK;
 }
 
-float axis_step(const gait::ParamAxis& a) {
-  return a.count > 1 ? (a.max - a.min) / static_cast<float>(a.count - 1) : 0.0f;
-}
-
 // Wraps a built index into a new handle (hooks already checked).
 gait_result finish_asset(const Call& call, std::shared_ptr<const gait::ParamIndex> index,
                          const gait_index_options& filled, const gait_allocator& allocator,
@@ -336,31 +332,7 @@ gait_result finish_asset(const Call& call, std::shared_ptr<const gait::ParamInde
   a->logger = logger;
   a->options = filled;
   a->index = std::move(index);
-  const gait::MotionAsset& m = a->index->asset();
-  const gait::Cycle& c = m.cycle();
-  const float duration = c.duration();
-  a->neutral_speed = duration > 0.0f ? c.cycle_length() / duration : 0.0f;
-  const gait::ParamBox& box = m.box();
-  const float cmax = box.cadence.count > 1 ? box.cadence.max : box.cadence.min;
-  const float kFloor = 1e-3f;
-  a->turn_rate_tolerance =
-      std::max(kFloor, duration > 0.0f ? 0.5f * axis_step(box.turn) * cmax / duration : 0.0f);
-  a->speed_tolerance = std::max(kFloor, 0.5f * axis_step(box.stride) * cmax * a->neutral_speed);
-  const float half_facing = 0.5f * axis_step(box.facing);
-  a->facing_tolerance = std::max(kFloor, std::min(half_facing, 0.25f));
-  const gait::ParamIndexOptions& io = a->index->options();
-  const float ds = a->speed_tolerance / io.speed_unit;
-  const float dt = a->turn_rate_tolerance / io.turn_rate_unit;
-  const float df = std::max(kFloor, half_facing) / io.facing_unit;
-  a->motion_tolerance = std::sqrt(2.0f * ds * ds + dt * dt + df * df);
-  const size_t n = m.samples().size();
-  a->indexed = static_cast<uint8_t*>(hook_alloc(allocator, std::max<size_t>(n, 1)));
-  if (!a->indexed) {
-    destroy_asset(a);
-    return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
-  }
-  std::memset(a->indexed, 0, std::max<size_t>(n, 1));
-  for (int i = 0; i < a->index->size(); ++i) a->indexed[a->index->sample_of(i)] = 1;
+  a->envelope.emplace(a->index);
   *out = a;
   return GAIT_RESULT_OK;
 }
@@ -375,18 +347,6 @@ gait_result build_index(const Call& call, std::shared_ptr<const gait::MotionAsse
   Result<std::shared_ptr<const gait::ParamIndex>> index = gait::ParamIndex::build(asset, io);
   if (!index.ok()) return call.fail(index.status());
   return finish_asset(call, std::move(index).value(), filled, allocator, logger, out);
-}
-
-// ---- envelope ------------------------------------------------------------------
-
-float ground_speed(const gait::Outcome& o) { return std::hypot(o.speed_along, o.speed_across); }
-
-// Calls f(sample) for each sample the index holds.
-template <class F>
-void for_each_indexed(const gait_asset* a, F&& f) {
-  const auto samples = a->index->asset().samples();
-  const int n = a->index->size();
-  for (int i = 0; i < n; ++i) f(samples[static_cast<size_t>(a->index->sample_of(i))]);
 }
 
 // ---- controller settings ------------------------------------------------------
@@ -540,27 +500,8 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
     bo.box.refine_levels = desc->box.refine_levels == 0 ? defaults.refine_levels
                            : desc->box.refine_levels < 0 ? 0
                                                          : desc->box.refine_levels;
-    const gait_param_axis* axes[4] = {&desc->box.turn, &desc->box.stride, &desc->box.facing,
-                                      &desc->box.cadence};
-    const char* axis_names[4] = {"turn", "stride", "facing", "cadence"};
-    for (int i = 0; i < 4; ++i) {
-      const gait_param_axis& a = *axes[i];
-      if (a.count == 0) continue;
-      if (a.count < 0 || a.count > 100000 || !finite(a.min) || !finite(a.max) || a.max < a.min)
-        return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                         std::string("gait_asset_bake_desc.box.") + axis_names[i] +
-                             " needs finite min <= max and a count in 1..100000 (0 = default); got "
-                             "min " + num(a.min) + ", max " + num(a.max) + ", count " +
-                             std::to_string(a.count));
-    }
-    if (bo.box.cadence.min <= 0.0f)
-      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                       "gait_asset_bake_desc.box.cadence.min must be > 0, got " +
-                           num(bo.box.cadence.min));
-    if (bo.box.refine_levels > 8)
-      return call.fail(GAIT_RESULT_OUT_OF_RANGE,
-                       "gait_asset_bake_desc.box.refine_levels must be <= 8, got " +
-                           std::to_string(bo.box.refine_levels));
+    if (const Status box = gait::validate(bo.box); !box.ok())
+      return call.fail(to_result(box.code()), "gait_asset_bake_desc." + box.message());
     if (desc->bvh_up < GAIT_UP_AXIS_AUTO || desc->bvh_up > GAIT_UP_AXIS_Z)
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        "gait_asset_bake_desc.bvh_up is not a gait_up_axis: " +
@@ -664,7 +605,7 @@ GAIT_API gait_result gait_asset_get_info(const gait_asset* asset, gait_asset_inf
     info.fps = c.fps;
     info.cycle_duration = c.duration();
     info.cycle_length = c.cycle_length();
-    info.neutral_speed = asset->neutral_speed;
+    info.neutral_speed = c.duration() > 0.0f ? c.cycle_length() / c.duration() : 0.0f;
     info.sample_count = static_cast<int32_t>(m.samples().size());
     info.valid_sample_count = m.valid_sample_count();
     info.indexed_sample_count = asset->index->size();
@@ -678,10 +619,11 @@ GAIT_API gait_result gait_asset_get_info(const gait_asset* asset, gait_asset_inf
       info.legs.foot[s] = c.legs.legs[s].foot;
       info.legs.toe[s] = c.legs.legs[s].toe;
     }
-    info.turn_rate_tolerance = asset->turn_rate_tolerance;
-    info.speed_tolerance = asset->speed_tolerance;
-    info.facing_tolerance = asset->facing_tolerance;
-    info.motion_tolerance = asset->motion_tolerance;
+    const gait::EnvelopeTolerances& tol = asset->envelope->tolerances();
+    info.turn_rate_tolerance = tol.turn_rate;
+    info.speed_tolerance = tol.speed;
+    info.facing_tolerance = tol.facing;
+    info.motion_tolerance = tol.motion;
     *out = info;
     return call.ok();
   });
@@ -768,7 +710,7 @@ GAIT_API gait_result gait_asset_get_samples(const gait_asset* asset, gait_sample
                    q.outcome.facing_offset};
       o.quality = q.quality;
       o.reason = static_cast<gait_discard_reason>(static_cast<int>(q.reason));
-      o.indexed = asset->indexed[i];
+      o.indexed = asset->index->holds(static_cast<int>(i)) ? 1 : 0;
     }
     return call.ok();
   });
@@ -781,23 +723,9 @@ GAIT_API gait_result gait_asset_speed_range(const gait_asset* asset, float turn_
     GAIT_C_TRY(require(call, asset, "asset"));
     call.logger = &asset->logger;
     GAIT_C_TRY(require(call, out, "out"));
-    if (!finite(turn_rate))
-      return call.fail(GAIT_RESULT_INVALID_ARGUMENT, "turn_rate must be finite, got " + num(turn_rate));
-    gait_range r{0.0f, 0.0f, 0};
-    for_each_indexed(asset, [&](const gait::QualitySample& q) {
-      if (std::abs(gait::wrap_angle(q.outcome.facing_offset)) > asset->facing_tolerance) return;
-      if (std::abs(q.outcome.turn_rate - turn_rate) > asset->turn_rate_tolerance) return;
-      const float v = ground_speed(q.outcome);
-      r.min = r.sample_count ? std::min(r.min, v) : v;
-      r.max = r.sample_count ? std::max(r.max, v) : v;
-      ++r.sample_count;
-    });
-    *out = r;
-    if (r.sample_count == 0)
-      return call.fail(GAIT_RESULT_NOT_FOUND,
-                       "no valid sample turns at " + num(turn_rate) + " rad/s (tolerance " +
-                           num(asset->turn_rate_tolerance) + ")",
-                       /*quiet=*/true);
+    const Result<gait::MotionRange> r = asset->envelope->speed_range(turn_rate);
+    *out = to_c(r);
+    if (!r.ok()) return call.fail(r.status(), /*quiet=*/r.status().code() == StatusCode::kNotFound);
     return call.ok();
   });
 }
@@ -809,24 +737,9 @@ GAIT_API gait_result gait_asset_turn_rate_range(const gait_asset* asset, float s
     GAIT_C_TRY(require(call, asset, "asset"));
     call.logger = &asset->logger;
     GAIT_C_TRY(require(call, out, "out"));
-    if (!finite(speed) || speed < 0.0f)
-      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                       "speed must be finite and >= 0, got " + num(speed));
-    gait_range r{0.0f, 0.0f, 0};
-    for_each_indexed(asset, [&](const gait::QualitySample& q) {
-      if (std::abs(gait::wrap_angle(q.outcome.facing_offset)) > asset->facing_tolerance) return;
-      if (std::abs(ground_speed(q.outcome) - speed) > asset->speed_tolerance) return;
-      const float w = q.outcome.turn_rate;
-      r.min = r.sample_count ? std::min(r.min, w) : w;
-      r.max = r.sample_count ? std::max(r.max, w) : w;
-      ++r.sample_count;
-    });
-    *out = r;
-    if (r.sample_count == 0)
-      return call.fail(GAIT_RESULT_NOT_FOUND,
-                       "no valid sample walks at " + num(speed) + " m/s (tolerance " +
-                           num(asset->speed_tolerance) + ")",
-                       /*quiet=*/true);
+    const Result<gait::MotionRange> r = asset->envelope->turn_rate_range(speed);
+    *out = to_c(r);
+    if (!r.ok()) return call.fail(r.status(), /*quiet=*/r.status().code() == StatusCode::kNotFound);
     return call.ok();
   });
 }
@@ -839,31 +752,15 @@ GAIT_API gait_result gait_asset_check_motion(const gait_asset* asset, const gait
     call.logger = &asset->logger;
     GAIT_C_TRY(require(call, motion, "motion"));
     GAIT_C_TRY(require(call, out, "out"));
-    if (!finite(motion->speed) || motion->speed < 0.0f || !finite(motion->turn_rate) ||
-        !finite(motion->facing_offset))
-      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                       "motion needs a finite speed >= 0, turn_rate and facing_offset; got " +
-                           num(motion->speed) + ", " + num(motion->turn_rate) + ", " +
-                           num(motion->facing_offset));
-    // As the controller asks: speed split along and across the body.
-    gait::ParamQuery q;
-    q.desired.speed_along = motion->speed * std::cos(motion->facing_offset);
-    q.desired.speed_across = -motion->speed * std::sin(motion->facing_offset);
-    q.desired.turn_rate = motion->turn_rate;
-    q.desired.facing_offset = motion->facing_offset;
-    gait::ParamMatch m;
-    int count = 0;
-    const Status s = asset->index->nearest(q, std::span(&m, 1), &count);
-    if (!s.ok()) return call.fail(s);
-    if (count < 1) return call.fail(GAIT_RESULT_INTERNAL, "the index returned no sample");
-    const gait::QualitySample& best = asset->index->asset().samples()[static_cast<size_t>(m.sample)];
+    const Result<gait::MotionCheck> m =
+        asset->envelope->check_motion(motion->speed, motion->turn_rate, motion->facing_offset);
+    if (!m.ok()) return call.fail(m.status());
     gait_motion_check r;
-    r.distance = m.distance;
-    r.valid = m.distance <= asset->motion_tolerance ? 1 : 0;
-    r.quality = best.quality;
-    r.nearest = {ground_speed(best.outcome), best.outcome.turn_rate,
-                 gait::wrap_angle(best.outcome.facing_offset)};
-    r.sample = m.sample;
+    r.distance = m->distance;
+    r.valid = m->valid ? 1 : 0;
+    r.quality = m->quality;
+    r.nearest = {m->speed, m->turn_rate, m->facing};
+    r.sample = m->sample;
     *out = r;
     return call.ok();
   });
@@ -1207,16 +1104,6 @@ GAIT_API gait_result gait_path_follower_set_target(gait_path_follower* follower,
 
 namespace {
 
-// The command for the controller where it is now. On arrival the controller
-// is told where the path ends, so that its last step lands there; this is
-// what PathFollower::step() does before it ticks.
-gait::FollowCommand follow_command(gait_path_follower* f, gait_controller* c) {
-  gait::Controller& ctl = *c->controller;
-  const gait::FollowCommand cmd = f->follower.update(ctl.position(), ctl.stopping_distance());
-  if (cmd.arrived && f->follower.has_path()) ctl.set_stop_target(f->follower.points().back());
-  return cmd;
-}
-
 gait_follow_command to_c(const gait::FollowCommand& cmd) {
   return {{cmd.velocity.x, cmd.velocity.y}, cmd.heading, cmd.arrived ? 1 : 0, cmd.remaining};
 }
@@ -1234,7 +1121,7 @@ GAIT_API gait_result gait_path_follower_update(gait_path_follower* follower,
     call.logger = &follower->logger;
     GAIT_C_TRY(require(call, controller, "controller"));
     GAIT_C_TRY(require(call, out, "out"));
-    *out = to_c(follow_command(follower, controller));
+    *out = to_c(follower->follower.command_for(*controller->controller));
     return call.ok();
   });
 }
@@ -1250,7 +1137,7 @@ GAIT_API gait_result gait_path_follower_step(gait_path_follower* follower,
     if (!finite(dt) || dt < 0.0f)
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT, "dt must be finite and >= 0, got " + num(dt));
     call.logger = &controller->logger;
-    const gait::FollowCommand cmd = follow_command(follower, controller);
+    const gait::FollowCommand cmd = follower->follower.command_for(*controller->controller);
     GAIT_C_TRY(tick_one(call, controller, {dt, {cmd.velocity.x, cmd.velocity.y}, cmd.heading}));
     if (out) *out = to_c(cmd);
     return call.ok();

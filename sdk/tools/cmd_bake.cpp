@@ -45,7 +45,7 @@ Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions&
   BakeOutput out;
   out.result = std::move(r).value();
   const MotionAsset& a = *out.result.asset;
-  out.coverage = compute_coverage(a.box(), a.samples());
+  out.coverage = compute_coverage(a);
   if (!asset_path.empty()) GAIT_RETURN_IF_ERROR(write_motion_asset(a, asset_path));
   if (!maps_dir.empty())
     GAIT_RETURN_IF_ERROR(write_quality_maps(a.box(), a.samples(), maps_dir, &out.maps));

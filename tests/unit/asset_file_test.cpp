@@ -841,7 +841,7 @@ TEST_F(AssetFileCorrupt, BoxCountThatCreateRejects) {
   const Layout l = layout();
   put_u32(bytes_, l.box + 12 + 8, 0);  // stride count
   reseal(bytes_);
-  expect_rejected(read(bytes_), StatusCode::kCorrupt, "asset content is invalid: parameter axis 'stride'");
+  expect_rejected(read(bytes_), StatusCode::kCorrupt, "asset content is invalid: box.stride");
 }
 
 TEST_F(AssetFileCorrupt, LyingSampleCount) {

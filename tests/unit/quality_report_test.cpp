@@ -85,7 +85,7 @@ const MapImage* find_map(const std::vector<MapImage>& maps, const std::string& n
 TEST(QualityReportCoverage, CountsAndDiscardsByReason) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);
-  const Coverage c = compute_coverage(b, samples);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   ASSERT_EQ(b.grid_count(), 315);
   EXPECT_EQ(c.samples, 315);
   EXPECT_EQ(c.grid_samples, 315);
@@ -102,7 +102,7 @@ TEST(QualityReportCoverage, CountsAndDiscardsByReason) {
 TEST(QualityReportCoverage, PerAxisFractions) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);
-  const Coverage c = compute_coverage(b, samples);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   const AxisCoverage& turn = c.per_axis[0];
   EXPECT_EQ(turn.axis, "turn");
   ASSERT_EQ(turn.values.size(), 7u);
@@ -133,7 +133,7 @@ TEST(QualityReportCoverage, PerAxisFractions) {
 TEST(QualityReportCoverage, SpeedRanges) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);
-  const Coverage c = compute_coverage(b, samples);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   // Straight walking: strides 0.5..1.5, cadences 0.8..1.2, speed = s * 1.2 * c.
   ASSERT_TRUE(c.neutral_speed.any);
   EXPECT_NEAR(c.neutral_speed.min_mps, 0.5f * 1.2f * 0.8f, 1e-5f);
@@ -164,12 +164,13 @@ TEST(QualityReportCoverage, SpeedRanges) {
 TEST(QualityReportCoverage, RefinementSamplesWidenSpeedButNotGridFractions) {
   const ParamBox b = small_box();
   auto samples = grid_samples(b);
-  const Coverage before = compute_coverage(b, samples);
+  const Coverage before = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   // A valid refinement sample between strides 1.5 and 2 on the straight line,
-  // and one off the turn grid that must not enter any speed table.
+  // and one off the turn grid, turning faster than the straight-walk
+  // tolerance (0.3 rad/s against 0.25), that must not enter any speed table.
   samples.push_back(make_sample(0.0f, 1.8f, 0.0f, 1.2f));
-  samples.push_back(make_sample(0.25f, 1.9f, 0.0f, 1.2f));
-  const Coverage c = compute_coverage(b, samples);
+  samples.push_back(make_sample(0.3f, 1.9f, 0.0f, 1.2f));
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   EXPECT_EQ(c.samples, 317);
   EXPECT_EQ(c.valid, 56);
   EXPECT_EQ(c.grid_samples, 315);
@@ -180,10 +181,14 @@ TEST(QualityReportCoverage, RefinementSamplesWidenSpeedButNotGridFractions) {
   EXPECT_NEAR(c.neutral_speed.max_mps, 1.8f * 1.2f * 1.2f, 1e-5f);
   EXPECT_NEAR(c.speed_by_turn_rate[4].max_mps, 2.16f, 1e-5f);  // turn 0.5: unchanged
   EXPECT_NEAR(c.speed_by_facing[1].max_mps, 1.8f * 1.2f * 1.2f, 1e-5f);
+  // One that turns within the tolerance counts as straight walking.
+  samples.push_back(make_sample(0.1f, 1.95f, 0.0f, 1.2f));
+  const Coverage d = compute_coverage(b, samples, kCycleSeconds, 1.2f);
+  EXPECT_NEAR(d.neutral_speed.max_mps, 1.95f * 1.2f * 1.2f, 1e-5f);
 }
 
 TEST(QualityReportCoverage, EmptySamplesGiveZeroCounts) {
-  const Coverage c = compute_coverage(small_box(), {});
+  const Coverage c = compute_coverage(small_box(), {}, kCycleSeconds, 1.2f);
   EXPECT_EQ(c.samples, 0);
   EXPECT_EQ(c.valid, 0);
   EXPECT_EQ(c.valid_fraction, 0.0f);
@@ -203,7 +208,7 @@ TEST(QualityReportCoverage, FewerSamplesThanGridCountsWhatIsThere) {
   const ParamBox b = small_box();
   auto samples = grid_samples(b);
   samples.resize(100);
-  const Coverage c = compute_coverage(b, samples);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   EXPECT_EQ(c.samples, 100);
   int valid = 0;
   for (const QualitySample& s : samples) valid += s.valid();
@@ -216,7 +221,7 @@ TEST(QualityReportCoverage, FewerSamplesThanGridCountsWhatIsThere) {
 TEST(QualityReportCoverage, MarkdownAndJson) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);
-  const Coverage c = compute_coverage(b, samples);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
   const std::string md = coverage_table_markdown(c);
   EXPECT_NE(md.find("| valid | 54 (17.1 %) |"), std::string::npos) << md;
   EXPECT_NE(md.find("0.48 – 2.16"), std::string::npos) << md;
@@ -421,7 +426,7 @@ TEST(QualityReportMaps, EmptyAxisIsAnError) {
   EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(st.message().find("facing.count"), std::string::npos) << st.message();
   // compute_coverage does not crash on it either.
-  const Coverage c = compute_coverage(b, grid_samples(small_box()));
+  const Coverage c = compute_coverage(b, grid_samples(small_box()), kCycleSeconds, 1.2f);
   EXPECT_EQ(c.samples, 315);
   EXPECT_EQ(c.grid_samples, 0);
 }

@@ -58,17 +58,13 @@ bool same_validity(const QualitySample& a, const QualitySample& b) {
 
 Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  // Validate the box by creating an empty asset with it.
-  Result<std::shared_ptr<const MotionAsset>> check =
-      MotionAsset::create(cycle, o.settings, o.box, {});
-  if (!check.ok()) return check.status();
+  GAIT_RETURN_IF_ERROR(validate(o.box));
   Result<std::shared_ptr<const MotionAsset>> prepared = MotionAsset::prepare(cycle, o.settings);
   if (!prepared.ok()) return prepared.status();
   const MotionAsset& rig = **prepared;
   const ParamBox& box = o.box;
-  if (static_cast<long long>(box.turn.count) * box.stride.count * box.facing.count *
-          box.cadence.count > 20'000'000)
-    return Status{StatusCode::kOutOfRange, "the parameter grid has over 20 million samples"};
+  if (1LL * box.turn.count * box.stride.count * box.facing.count * box.cadence.count > 20'000'000)
+    return Status{StatusCode::kOutOfRange, "box: the parameter grid has over 20 million points"};
   const int threads =
       o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
 

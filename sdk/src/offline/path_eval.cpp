@@ -220,13 +220,11 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       Capsule caps[kSideCount][3];
       for (int s = 0; s < kSideCount; ++s) {
         const LegJoints& l = cyc.legs.legs[s];
-        const LegGeometry& g = asset.leg(static_cast<Side>(s));
-        const Vec3 hip = model[l.upper].translation, knee = model[l.lower].translation,
-                   ankle = model[l.foot].translation,
-                   toe = model[tip[s] != kNoJoint ? tip[s] : l.foot].translation;
-        caps[s][0] = {hip, knee, g.thigh_radius};
-        caps[s][1] = {knee, ankle, g.shin_radius};
-        caps[s][2] = {ankle, toe, g.foot_radius};
+        float radii[3];
+        asset.leg(static_cast<Side>(s)).radii(radii);
+        leg_capsules(model[l.upper].translation, model[l.lower].translation,
+                     model[l.foot].translation,
+                     model[tip[s] != kNoJoint ? tip[s] : l.foot].translation, radii, caps[s]);
       }
       float sep = 1e9f;
       for (int x = 0; x < 3; ++x)

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "canvas.h"
+#include "gait/runtime/envelope.h"
 
 namespace gait {
 
@@ -117,7 +118,15 @@ void widen(SpeedRange* r, float speed) {
 
 }  // namespace
 
-Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> samples) {
+Coverage compute_coverage(const MotionAsset& asset) {
+  const Cycle& c = asset.cycle();
+  const float seconds = c.duration();
+  return compute_coverage(asset.box(), asset.samples(), seconds,
+                          seconds > 0.0f ? c.cycle_length() / seconds : 0.0f);
+}
+
+Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> samples,
+                          float cycle_seconds, float neutral_speed) {
   Coverage c;
   for (int a = 0; a < kParamAxisCount; ++a)
     c.per_axis[a].axis = param_axis_name(static_cast<ParamAxisId>(a));
@@ -128,6 +137,13 @@ Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> sa
     if (reason_in_range(s.reason)) ++c.discarded[static_cast<int>(s.reason)];
   }
   c.valid_fraction = c.samples > 0 ? static_cast<float>(c.valid) / c.samples : 0.0f;
+  {
+    const MotionRange straight =
+        speed_range(samples, 0.0f,
+                    envelope_tolerances(box, cycle_seconds, neutral_speed, ParamIndexOptions{}),
+                    0.0f);
+    c.neutral_speed = {0.0f, straight.min, straight.max, straight.sample_count > 0};
+  }
 
   if (!box_is_sane(box) || static_cast<int64_t>(samples.size()) < grid_count64(box)) return c;
 
@@ -178,7 +194,6 @@ Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> sa
     if (ifc == nf) widen(&c.speed_by_turn_rate[it], s.outcome.speed_along);
     if (it == nt) widen(&c.speed_by_facing[ifc], s.outcome.speed_along);
   }
-  c.neutral_speed = c.speed_by_turn_rate[nt];
   return c;
 }
 

@@ -131,6 +131,13 @@ SegmentClosestPoints closest_points_on_segments(const Vec3& p1, const Vec3& q1,
   return out;
 }
 
+void leg_capsules(const Vec3& hip, const Vec3& knee, const Vec3& ankle, const Vec3& tip,
+                  const float radii[3], Capsule out[3]) {
+  out[0] = {hip, knee, radii[0]};
+  out[1] = {knee, ankle, radii[1]};
+  out[2] = {ankle, tip, radii[2]};
+}
+
 float capsule_separation(const Capsule& x, const Capsule& y) {
   const SegmentClosestPoints cp =
       closest_points_on_segments(x.a, x.b, y.a, y.b);

@@ -452,12 +452,7 @@ void Controller::compute_pose() {
   // then (legs_clear() gives the same answer).
   const int swing = leg_to_move(in);
   float radii[kSideCount][3];
-  for (int s = 0; s < kSideCount; ++s) {
-    const LegGeometry& g = asset_->leg(static_cast<Side>(s));
-    radii[s][0] = g.thigh_radius;
-    radii[s][1] = g.shin_radius;
-    radii[s][2] = g.foot_radius;
-  }
+  for (int s = 0; s < kSideCount; ++s) asset_->leg(static_cast<Side>(s)).radii(radii[s]);
   if (swing < 0 || legs_clear(fk, rep, radii, swing, settings_.leg_clearance)) {
     for (Vec3& p : push_) p = Vec3(0.0f);
   } else {

@@ -241,9 +241,7 @@ LegGap leg_gap(const LegPose fk[kSideCount], const LegRepair& rep,
   Capsule caps[kSideCount][3];
   for (int s = 0; s < kSideCount; ++s) {
     const LegSolve& l = rep.leg[s];
-    caps[s][0] = {fk[s].upper.translation, l.knee, radii[s][0]};
-    caps[s][1] = {l.knee, l.ankle, radii[s][1]};
-    caps[s][2] = {l.ankle, l.tip, radii[s][2]};
+    leg_capsules(fk[s].upper.translation, l.knee, l.ankle, l.tip, radii[s], caps[s]);
   }
   LegGap g;
   const int other = 1 - swing;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "gait/core/fk.h"
@@ -27,12 +28,18 @@ Status validate_settings(const QualitySettings& s) {
   return Status::Ok();
 }
 
+std::string num(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
+}
+
 Status validate_axis(const ParamAxis& a, const char* name) {
   if (!std::isfinite(a.min) || !std::isfinite(a.max) || a.max < a.min || a.count < 1 ||
       a.count > 100000)
     return {StatusCode::kInvalidArgument,
-            std::string("parameter axis '") + name +
-                "' needs finite min <= max and 1..100000 points"};
+            std::string("box.") + name + " needs finite min <= max and 1..100000 points; got min " +
+                num(a.min) + ", max " + num(a.max) + ", count " + std::to_string(a.count)};
   return Status::Ok();
 }
 
@@ -147,15 +154,16 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
       pl[k] += (nl[k] - pl[k]) * w;
       pr[k] += (nr[k] - pr[k]) * w;
     }
-    const LegGeometry& gl = a->legs_[0];
-    const LegGeometry& gr = a->legs_[1];
-    const float rl[3] = {gl.thigh_radius, gl.shin_radius, gl.foot_radius};
-    const float rr[3] = {gr.thigh_radius, gr.shin_radius, gr.foot_radius};
-    for (int x = 0; x < 3; ++x)
-      for (int y = 0; y < 3; ++y) {
-        const float dist = std::sqrt(
-            closest_points_on_segments(pl[x], pl[x + 1], pr[y], pr[y + 1]).distance_squared);
-        const float r = rl[x] + rr[y];
+    float rl[3], rr[3];
+    a->legs_[0].radii(rl);
+    a->legs_[1].radii(rr);
+    Capsule cl[3], cr[3];
+    leg_capsules(pl[0], pl[1], pl[2], pl[3], rl, cl);
+    leg_capsules(pr[0], pr[1], pr[2], pr[3], rr, cr);
+    for (const Capsule& x : cl)
+      for (const Capsule& y : cr) {
+        const float dist = std::sqrt(closest_points_on_segments(x.a, x.b, y.a, y.b).distance_squared);
+        const float r = x.radius + y.radius;
         if (r > 0.0f) k_scale = std::min(k_scale, (dist - kClearance) / r);
       }
   }
@@ -168,14 +176,23 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
   return std::shared_ptr<const MotionAsset>(std::move(a));
 }
 
-Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
-    Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples) {
+Status validate(const ParamBox& box) {
   GAIT_RETURN_IF_ERROR(validate_axis(box.turn, "turn"));
   GAIT_RETURN_IF_ERROR(validate_axis(box.stride, "stride"));
   GAIT_RETURN_IF_ERROR(validate_axis(box.facing, "facing"));
   GAIT_RETURN_IF_ERROR(validate_axis(box.cadence, "cadence"));
+  if (!(box.cadence.min > 0.0f))
+    return {StatusCode::kInvalidArgument,
+            "box.cadence.min must be > 0, got " + num(box.cadence.min)};
   if (box.refine_levels < 0 || box.refine_levels > 8)
-    return Status{StatusCode::kInvalidArgument, "refine_levels must be 0..8"};
+    return {StatusCode::kOutOfRange,
+            "box.refine_levels must be 0..8, got " + std::to_string(box.refine_levels)};
+  return Status::Ok();
+}
+
+Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
+    Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples) {
+  GAIT_RETURN_IF_ERROR(validate(box));
   int valid = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const QualitySample& q = samples[i];

@@ -154,6 +154,14 @@ Status validate(const ParamIndexOptions& o) {
 
 }  // namespace
 
+bool qualifies(const QualitySample& s, float min_quality) {
+  return s.valid() && s.quality >= min_quality && finite_outcome(s.outcome);
+}
+
+bool ParamIndex::holds(int sample) const {
+  return std::binary_search(ids_.begin(), ids_.end(), sample);
+}
+
 Outcome outcome_of(float speed, float turn_rate, float facing) {
   Outcome o;
   o.speed_along = speed * std::cos(facing);
@@ -202,9 +210,9 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
   for (size_t i = 0; i < samples.size(); ++i) {
     const QualitySample& s = samples[i];
     valid += s.valid();
-    // MotionAsset::create rejects non-finite samples; checked again because
-    // a NaN key would poison the tree.
-    if (!s.valid() || !(s.quality >= options.min_quality) || !finite_outcome(s.outcome)) continue;
+    // MotionAsset::create rejects non-finite samples; checked again
+    // (qualifies()) because a NaN key would poison the tree.
+    if (!qualifies(s, options.min_quality)) continue;
     p->ids_.push_back(static_cast<int>(i));
   }
   if (p->ids_.empty())

@@ -123,10 +123,15 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
   return cmd;
 }
 
-Status PathFollower::step(Controller& controller, float dt, FollowCommand* command) {
+FollowCommand PathFollower::command_for(Controller& controller) {
   const FollowCommand cmd = update(controller.position(), controller.stopping_distance());
+  if (cmd.arrived && has_path()) controller.set_stop_target(points_.back());
+  return cmd;
+}
+
+Status PathFollower::step(Controller& controller, float dt, FollowCommand* command) {
+  const FollowCommand cmd = command_for(controller);
   if (command) *command = cmd;
-  if (cmd.arrived && points_.size() >= 2) controller.set_stop_target(points_.back());
   return controller.tick(dt, cmd.velocity, cmd.heading);
 }
 

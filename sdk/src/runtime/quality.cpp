@@ -72,10 +72,9 @@ float frame_excess(const MotionAsset& a, const LegFrame& prev, const LegFrame& c
 float min_leg_separation(const MotionAsset& a, const LegFrame& f) {
   Capsule caps[kSideCount][3];
   for (int s = 0; s < kSideCount; ++s) {
-    const LegGeometry& g = a.leg(static_cast<Side>(s));
-    caps[s][0] = {f.hip[s], f.knee[s], g.thigh_radius};
-    caps[s][1] = {f.knee[s], f.ankle[s], g.shin_radius};
-    caps[s][2] = {f.ankle[s], f.tip[s], g.foot_radius};
+    float radii[3];
+    a.leg(static_cast<Side>(s)).radii(radii);
+    leg_capsules(f.hip[s], f.knee[s], f.ankle[s], f.tip[s], radii, caps[s]);
   }
   float m = 1e9f;
   for (int x = 0; x < 3; ++x)

@@ -65,14 +65,21 @@ struct Coverage {
   // One entry per facing grid value, at the neutral turn (nearest 0); key =
   // the outcome facing offset (rad).
   std::vector<SpeedRange> speed_by_facing;
-  // Neutral turn and neutral facing: the valid speed range of straight
-  // walking. key = its turn rate (about 0).
+  // The valid speed range of straight walking, as the run-time envelope
+  // defines it (envelope.h: speed_range() at turn rate 0 of every valid
+  // sample, ground speed, facing and turn rate within the box's
+  // tolerances), grid or not. key = 0 (the turn rate).
   SpeedRange neutral_speed;
 };
 
 // Never fails: counts what it is given (zero counts for no samples). A
 // sample whose reason is out of range counts as discarded but in no bin.
-Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> samples);
+// `cycle_seconds` and `neutral_speed` (m/s) are the source cycle's
+// (MotionAsset::cycle()), for the envelope's tolerances.
+Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> samples,
+                          float cycle_seconds, float neutral_speed);
+// The same for a baked asset.
+Coverage compute_coverage(const MotionAsset& asset);
 
 // A readable Markdown summary for docs: totals, discards by reason, the valid
 // fraction per axis value, and the valid speed ranges (angles in degrees).

@@ -42,6 +42,13 @@ SegmentClosestPoints closest_points_on_segments(const Vec3& p1, const Vec3& q1,
 // LegCollisionJob checks them.
 float capsule_separation(const Capsule& x, const Capsule& y);
 
+// The three capsules of one leg: thigh (hip to knee), shin (knee to ankle)
+// and foot (ankle to its tip), with radii {thigh, shin, foot} (m). The one
+// place the legs' capsules are made, for the bake's collision test, the
+// run-time clearance and the reports.
+void leg_capsules(const Vec3& hip, const Vec3& knee, const Vec3& ankle, const Vec3& tip,
+                  const float radii[3], Capsule out[3]);
+
 // Every capsule of the left leg against every capsule of the right leg (e.g.
 // thigh, shin and foot of each; capsules of the same leg are not tested
 // against each other). Reports the smallest separation and which pair.

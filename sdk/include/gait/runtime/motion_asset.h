@@ -43,6 +43,17 @@ struct ParamBox {
   }
 };
 
+// The limits of a box, checked wherever one comes in (a bake, a C bake
+// desc, MotionAsset::create and so an asset file). Fails with
+//   kInvalidArgument  an axis without finite min <= max and 1..100000
+//                     points, or a cadence that is not > 0;
+//   kOutOfRange       refine_levels outside 0..8.
+// (A bake also refuses a grid of more than 20 million points, which is
+// work, not a malformed box: an asset may describe a larger box than it
+// holds samples of.)
+// The message names the field ("box.stride ...") and the values.
+Status validate(const ParamBox& box);
+
 // Per leg, what the runtime needs every tick (derived from the cycle).
 struct LegGeometry {
   float upper_length = 0.0f;  // hip to knee (m)
@@ -51,6 +62,12 @@ struct LegGeometry {
   float shin_radius = 0.0f;
   float foot_radius = 0.0f;
   int tip = kNoJoint;         // toe joint or the foot's tip, for the foot capsule
+  // {thigh, shin, foot} radii, as leg_capsules() (capsule.h) takes them.
+  void radii(float out[3]) const {
+    out[0] = thigh_radius;
+    out[1] = shin_radius;
+    out[2] = foot_radius;
+  }
 };
 
 // Per foot, where its phases are (frames; circular).

@@ -57,6 +57,11 @@ struct ParamQuery {
   Outcome desired;  // speed along/across the facing, turn rate, facing offset (any angle)
 };
 
+// Whether a sample qualifies for an index of `min_quality`: valid, quality
+// >= min_quality and a finite outcome. ParamIndex::build() keeps exactly
+// these.
+bool qualifies(const QualitySample& sample, float min_quality);
+
 // The outcome that asks for moving at `speed` (m/s over the ground) with the
 // body `facing` (rad) off the direction of travel, turning at `turn_rate`
 // (rad/s): the speed split along and across the facing direction (a body
@@ -111,8 +116,10 @@ class ParamIndex {
   const ParamIndexOptions& options() const { return options_; }
   // Number of samples in the tree (those that qualified).
   int size() const { return static_cast<int>(ids_.size()); }
-  // Asset sample index of tree point i (0 <= i < size()).
+  // Asset sample index of tree point i (0 <= i < size()); ascending in i.
   int sample_of(int i) const { return ids_[static_cast<size_t>(i)]; }
+  // Whether the tree holds asset sample `sample` (O(log size())).
+  bool holds(int sample) const;
 
   // The best (lowest score) of the k nearest qualifying samples; ties go to
   // the nearer, then to the lower sample index. Errors: kInvalidArgument

@@ -1,5 +1,5 @@
 // PathFollower: turns waypoints (or one clicked target) into the desired
-// velocity and heading a Controller takes each tick (DESIGN.md step 9):
+// velocity and heading a Controller takes each tick:
 // pure pursuit along the polyline with a lookahead that anticipates
 // corners, slowing on arrival and stopping at the end.
 #pragma once
@@ -48,7 +48,11 @@ class PathFollower {
   // The command for a character at `position` that needs `stopping_distance`
   // metres to come to a stand (Controller::stopping_distance()).
   FollowCommand update(Vec2 position, float stopping_distance = 0.0f);
-  // update() from the controller's state, then controller.tick(dt, ...).
+  // update() from the controller's state; on arrival the controller is told
+  // where the path ends (Controller::set_stop_target), so that its last step
+  // lands there. What step() does before it ticks.
+  FollowCommand command_for(Controller& controller);
+  // command_for(controller), then controller.tick(dt, ...).
   Status step(Controller& controller, float dt, FollowCommand* command = nullptr);
 
  private:
