@@ -590,13 +590,39 @@ std::string plain_name(std::string_view name) {
   return r;
 }
 
+// The legs of a skeleton in file axes, found by structure (names as hints)
+// with +Y up and with +Z up; the axis the found legs stand along more
+// closely wins. `z_up` says which. Fails when neither finds two legs.
+Result<LegMap> raw_legs(const Skeleton& s, const std::vector<Vec3>& p, bool* z_up) {
+  *z_up = false;
+  float best_alignment = -1.0f;
+  Result<LegMap> best = Status{StatusCode::kNotFound, "no legs"};
+  for (const bool z : {false, true}) {
+    LegDetectOptions o;
+    o.up = z ? Vec3(0, 0, 1) : Vec3(0, 1, 0);
+    Result<LegMap> legs = detect_leg_map(s, {}, o);
+    if (!legs.ok()) continue;
+    Vec3 along(0.0f);
+    for (const LegJoints& leg : legs->legs) along += p[leg.upper] - p[leg.foot];
+    const float len = glm::length(along);
+    const float alignment = len > 0.0f ? std::abs(glm::dot(along, o.up)) / len : 0.0f;
+    if (alignment > best_alignment) {
+      best_alignment = alignment;
+      best = std::move(legs);
+      *z_up = z;
+    }
+  }
+  return best;
+}
+
 // True when the rest skeleton's body extends along Z: legs point down -Z
 // and the head sits above the hips along +Z.
 bool looks_z_up(const Skeleton& s) {
   const std::vector<Vec3> p = rest_positions(s);
   Vec3 up(0.0f);  // sums of "upward" vectors; only its direction matters
   int hips = 0;   // the first root unless the legs say otherwise
-  if (Result<LegMap> legs = detect_leg_map(s); legs.ok()) {
+  bool z_up = false;
+  if (Result<LegMap> legs = raw_legs(s, p, &z_up); legs.ok()) {
     hips = legs->hips;
     for (const LegJoints& leg : legs->legs) up += p[leg.upper] - p[leg.foot];
   }
@@ -697,7 +723,8 @@ Status range_error(const std::string& source, const std::string& what) {
 
 float detect_bvh_scale(const Skeleton& raw) {
   const std::vector<Vec3> p = rest_positions(raw);
-  if (Result<LegMap> legs = detect_leg_map(raw); legs.ok()) {
+  bool z_up = false;
+  if (Result<LegMap> legs = raw_legs(raw, p, &z_up); legs.ok()) {
     double length = 0.0;
     for (const LegJoints& leg : legs->legs)
       length += glm::length(p[leg.lower] - p[leg.upper]) + glm::length(p[leg.foot] - p[leg.lower]);
