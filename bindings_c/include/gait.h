@@ -296,6 +296,16 @@ typedef struct gait_asset_bake_desc {
   gait_index_options index;
   gait_allocator allocator;
   gait_logger logger;
+  /* Source frames to take the cycle from, inclusive, numbered as the
+   * analysis numbers them (a BVH file's reference T-pose frame 0, when it has
+   * one, is not counted). last_frame <= 0 = to the clip's end, so a zero
+   * desc takes the whole clip. Within the range a take
+   * longer than a few cycles gives its cycle from its steady walking part.
+   * These two fields were appended to the struct: a caller built against a
+   * gait.h without them passes that shorter struct_size (0 still means
+   * this header's) and gets the whole clip. */
+  int32_t first_frame;
+  int32_t last_frame;
 } gait_asset_bake_desc;
 
 /* Loads a .gait file and builds the search index over the samples that are
@@ -315,8 +325,9 @@ GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asse
  * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR (a
  * malformed glTF/BVH file or legs spec), UNSUPPORTED (file type),
  * INVALID_ARGUMENT (a box axis, cadence.min <= 0, threads < 0,
- * bvh_scale < 0, an unknown bvh_up), OUT_OF_RANGE (refine_levels > 8, an
- * index option). */
+ * bvh_scale < 0, an unknown bvh_up, first_frame < 0, a last_frame > 0
+ * before first_frame), OUT_OF_RANGE (refine_levels > 8, an index option, a frame
+ * range outside the clip). */
 GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asset** out,
                                      gait_error* err);
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -518,8 +519,20 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
   return guarded(call, [&]() -> gait_result {
     GAIT_C_TRY(require(call, desc, "desc"));
     GAIT_C_TRY(require(call, out, "out"));
-    GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_asset_bake_desc),
-                                 "gait_asset_bake_desc"));
+    // The frame range was appended to the desc: the struct_size of a header
+    // without it is accepted too, and reads as the whole clip.
+    constexpr size_t kBakeDescBeforeFrames = offsetof(gait_asset_bake_desc, first_frame);
+    const bool has_frames = desc->struct_size != kBakeDescBeforeFrames;
+    if (has_frames)
+      GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_asset_bake_desc),
+                                   "gait_asset_bake_desc"));
+    const int32_t first_frame = has_frames ? desc->first_frame : 0;
+    const int32_t last_frame = has_frames ? desc->last_frame : 0;
+    if (first_frame < 0 || (last_frame > 0 && last_frame < first_frame))
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_asset_bake_desc.first_frame must be >= 0 and last_frame >= "
+                       "first_frame (or <= 0 for the clip's end); got " +
+                           std::to_string(first_frame) + " and " + std::to_string(last_frame));
     GAIT_C_TRY(check_allocator(call, desc->allocator, "gait_asset_bake_desc.allocator"));
     call.logger = &desc->logger;
     // Check the cheap options before the expensive work.
@@ -595,12 +608,15 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
                          "gait_asset_bake_desc.legs: " + parsed.status().message());
       names = *parsed;
     }
-    Result<gait::LegMap> legs = gait::detect_leg_map(character.skeleton, names);
+    Result<gait::LegMap> legs = gait::detect_leg_map(character, names);
     if (!legs.ok())
       return call.fail(to_result(legs.status().code()),
                        character.source + ": " + legs.status().message());
     // 3. Cycle.
-    Result<gait::CycleAnalysis> analysis = gait::analyze_cycle(character, *legs);
+    gait::CycleAnalysisOptions ao;
+    ao.first_frame = first_frame;
+    ao.last_frame = last_frame <= 0 ? -1 : last_frame;
+    Result<gait::CycleAnalysis> analysis = gait::analyze_cycle(character, *legs, ao);
     if (!analysis.ok())
       return call.fail(to_result(analysis.status().code()),
                        character.source + ": " + analysis.status().message());

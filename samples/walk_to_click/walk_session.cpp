@@ -92,7 +92,7 @@ void BackgroundLoader::run(LoadRequest request) {
     if (!parsed.ok()) return finish(parsed.status());
     names = *parsed;
   }
-  Result<LegMap> legs = detect_leg_map(out->character.skeleton, names);
+  Result<LegMap> legs = detect_leg_map(out->character, names);
   if (!legs.ok())
     return finish(Status{legs.status().code(),
                          out->character.source + ": " + legs.status().message()});

@@ -13,6 +13,31 @@ void SourceOptions::add_to(CLI::App* app) {
                   "leg joints: hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]");
   app->add_option("--scale", scale, "BVH metres per file unit (default: detect from the leg length)");
   app->add_option("--up", up, "BVH up axis: auto, y or z")->check(CLI::IsMember({"auto", "y", "z"}));
+  app->add_option("--frames", frames,
+                  "clip frames A:B (inclusive, numbered as the analysis' source_frames; "
+                  "A: or :B leave an end open) to take the cycle from");
+}
+
+Result<std::pair<int, int>> SourceOptions::frame_range() const {
+  if (frames.empty()) return std::pair<int, int>{-1, -1};
+  const size_t colon = frames.find(':');
+  auto bad = [&] {
+    return Status{StatusCode::kInvalidArgument,
+                  "--frames: expected A:B with frame numbers A <= B (A: or :B for an open end), "
+                  "got '" + frames + "'"};
+  };
+  if (colon == std::string::npos) return bad();
+  auto number = [](const std::string& t, int* out) {
+    if (t.empty()) return true;  // open end
+    if (t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    *out = std::stoi(t);
+    return true;
+  };
+  int a = -1, b = -1;
+  if (!number(frames.substr(0, colon), &a) || !number(frames.substr(colon + 1), &b)) return bad();
+  if (a >= 0 && b >= 0 && b < a) return bad();
+  if (a < 0 && b >= 0) a = 0;
+  return std::pair<int, int>{a, b};
 }
 
 Result<LoadedSource> load_source(const SourceOptions& o) {
@@ -37,10 +62,15 @@ Result<LoadedSource> load_source(const SourceOptions& o) {
     if (!parsed.ok()) return parsed.status();
     names = *parsed;
   }
-  Result<LegMap> legs = detect_leg_map(out.character.skeleton, names);
+  Result<std::pair<int, int>> range = o.frame_range();
+  if (!range.ok()) return range.status();
+  Result<LegMap> legs = detect_leg_map(out.character, names);
   if (!legs.ok())
     return Status{legs.status().code(), out.character.source + ": " + legs.status().message()};
-  Result<CycleAnalysis> analysis = analyze_cycle(out.character, *legs);
+  CycleAnalysisOptions ao;
+  ao.first_frame = range->first;
+  ao.last_frame = range->second;
+  Result<CycleAnalysis> analysis = analyze_cycle(out.character, *legs, ao);
   if (!analysis.ok())
     return Status{analysis.status().code(),
                   out.character.source + ": " + analysis.status().message()};

@@ -25,9 +25,12 @@ struct SourceOptions {
   std::string legs;   // --legs override
   float scale = 0.0f; // BVH metres per unit, 0 = detect
   std::string up = "auto";
+  std::string frames;  // --frames A:B, clip frames (inclusive); empty = all
 
   void add_to(CLI::App* app);
   bool use_builtin() const { return builtin || file.empty(); }
+  // --frames as [first, last] (-1 = open end); {-1, -1} when not given.
+  Result<std::pair<int, int>> frame_range() const;
 };
 
 // Imports the character and analyses its cycle; prints the error and

@@ -1,4 +1,5 @@
 // gait export FILE|--builtin -o OUT.glb
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -23,12 +24,33 @@ void add_export(CLI::App& app, int* exit_code) {
       io.gltf.clip_name = opts->clip;
       io.gltf.clip_index = opts->clip_index;
       io.bvh.scale = opts->scale;
+      io.bvh.up = opts->up == "y" ? UpAxis::kY : opts->up == "z" ? UpAxis::kZ : UpAxis::kAuto;
       Result<Character> r = import_character(opts->file, io);
       if (!r.ok()) {
         *exit_code = fail(r.status());
         return;
       }
       ch = std::move(r).value();
+    }
+    Result<std::pair<int, int>> range = opts->frame_range();
+    if (!range.ok()) {
+      *exit_code = fail(range.status());
+      return;
+    }
+    if (range->first >= 0 || range->second >= 0) {
+      // --frames: export only that part of the clip.
+      const int a = std::max(0, range->first);
+      const int b = range->second < 0 ? ch.clip.frame_count - 1 : range->second;
+      if (a >= ch.clip.frame_count || b >= ch.clip.frame_count) {
+        *exit_code = fail(Status{StatusCode::kOutOfRange,
+                                 "--frames " + opts->frames + " is outside the clip's frames 0.." +
+                                     std::to_string(ch.clip.frame_count - 1)});
+        return;
+      }
+      const auto j = static_cast<size_t>(ch.clip.joint_count);
+      ch.clip.locals = std::vector<Transform>(ch.clip.locals.begin() + a * j,
+                                              ch.clip.locals.begin() + (b + 1) * j);
+      ch.clip.frame_count = b - a + 1;
     }
     if (Status st = export_glb(ch, *out); !st.ok()) {
       *exit_code = fail(st);

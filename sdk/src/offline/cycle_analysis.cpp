@@ -458,6 +458,7 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   }
   // Contact onsets per foot from height and speed, for the period estimate.
   std::vector<int> onsets[kSideCount];
+  std::vector<bool> contact_src[kSideCount];
   for (int side = 0; side < kSideCount; ++side) {
     std::vector<float> hc(f_count), v(f_count);
     for (int f = 0; f < f_count; ++f) {
@@ -478,6 +479,7 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
     clean_runs(c, std::max(2, static_cast<int>(std::lround(0.06f * src_fps))), false);
     for (int f = 1; f < f_count; ++f)
       if (c[f] && !c[f - 1]) onsets[side].push_back(f);
+    contact_src[side] = std::move(c);
   }
   std::vector<int> periods;
   for (const auto& on : onsets)
@@ -491,23 +493,106 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   }
 
   // 5. Choose the cycle: a window [a, a+P] whose ends match (P frames), or the
-  // whole clip as a loop (with or without a duplicated last frame).
+  // whole clip as a loop (with or without a duplicated last frame). In a
+  // take longer than a few cycles the window must come from its steady walk:
+  // a standing start, a hesitation or a stop matches itself best of all (a
+  // still pose repeats exactly), so the seam alone would pick it.
   enum class Mode { kWindow, kWrap } mode = Mode::kWrap;
   int best_a = 0, best_p = f_count;
-  float best_seam = 1e9f, best_score = 1e9f;
+  float best_seam = 1e9f;
   const bool multi_cycle = period_estimate > 0 && period_estimate < 0.8f * f_count;
+  std::vector<CycleCandidate> candidates;
+  float peak_speed = 0.0f;
+  std::string selection = "the whole clip is one cycle";
   if (multi_cycle) {
     const int pmin = std::max(8, static_cast<int>(0.8f * period_estimate));
     const int pmax = std::min(f_count - 2, static_cast<int>(1.2f * period_estimate));
+    // Per start frame, the period whose seam matches best.
+    struct Start {
+      int p = 0;
+      float score = 1e9f, seam = 1e9f;
+    };
+    std::vector<Start> starts(f_count);
     for (int p = pmin; p <= pmax; ++p)
       for (int a = 0; a + p + 1 < f_count; ++a) {
         const float d0 = pose_distance(feat, a, a + p);
         const float score = d0 + pose_distance(feat, a + 1, a + p + 1);
-        if (score < best_score) {
-          best_score = score, best_seam = d0, best_a = a, best_p = p;
-          mode = Mode::kWindow;
-        }
+        if (score < starts[a].score) starts[a] = {p, score, d0};
       }
+    auto window_speed = [&](int a, int p) {
+      return glm::length(xz(P(a + p, legs.hips) - P(a, legs.hips))) / (p * dt);
+    };
+    // The take's peak walking speed: the fastest one-period window.
+    for (int a = 0; a + period_estimate < f_count; ++a)
+      peak_speed = std::max(peak_speed, window_speed(a, period_estimate));
+    // Candidates: the starts whose seam is the best within a quarter period
+    // either side (one per phase of each step, not every frame).
+    const int half_width = std::max(1, period_estimate / 4);
+    for (int a = 0; a < f_count; ++a) {
+      if (starts[a].p == 0) continue;
+      bool local_min = true;
+      for (int b = std::max(0, a - half_width); b <= std::min(f_count - 1, a + half_width) && local_min;
+           ++b)
+        if (b != a && starts[b].p != 0 &&
+            (starts[b].score < starts[a].score || (starts[b].score == starts[a].score && b < a)))
+          local_min = false;
+      if (!local_min) continue;
+      CycleCandidate c;
+      c.source_first = first + a;
+      c.source_last = first + a + starts[a].p;
+      c.speed_mps = window_speed(a, starts[a].p);
+      c.seam_error = starts[a].seam;
+      c.seam_score = starts[a].score;
+      // The feet over the window: a walk has each foot on the ground and in
+      // the air, both down at once in a double support, and each alone on
+      // the ground in turn (single support); no time with both feet up.
+      int both = 0, none = 0, only[kSideCount] = {0, 0}, down[kSideCount] = {0, 0};
+      for (int f = a; f < a + starts[a].p; ++f) {
+        const bool l = contact_src[0][f], r = contact_src[1][f];
+        both += l && r;
+        none += !l && !r;
+        only[0] += l && !r;
+        only[1] += r && !l;
+        down[0] += l;
+        down[1] += r;
+      }
+      const float frames = static_cast<float>(starts[a].p);
+      c.double_support_fraction = both / frames;
+      c.steady = c.speed_mps >= 0.5f * peak_speed;
+      c.walking = both > 0 && only[0] > 0 && only[1] > 0 && down[0] < starts[a].p &&
+                  down[1] < starts[a].p && none <= 0.15f * frames;
+      if (!c.steady)
+        c.rejected = "slower than half the peak walking speed";
+      else if (!c.walking)
+        c.rejected = both == 0 ? "no double support"
+                     : (down[0] == starts[a].p || down[1] == starts[a].p)
+                         ? "a foot never leaves the ground"
+                     : (only[0] == 0 || only[1] == 0) ? "the feet do not alternate"
+                                                     : "both feet in the air too long";
+      candidates.push_back(c);
+    }
+    // The lowest seam among the steady walking windows; failing any, among
+    // the steady ones; failing those, the best seam of all.
+    int chosen = -1;
+    for (int pass = 0; pass < 3 && chosen < 0; ++pass) {
+      for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
+        const CycleCandidate& c = candidates[k];
+        const bool ok = pass == 0 ? c.steady && c.walking : pass == 1 ? c.steady : true;
+        if (ok && (chosen < 0 || c.seam_score < candidates[chosen].seam_score)) chosen = k;
+      }
+      if (chosen >= 0)
+        selection = pass == 0   ? "the lowest seam among the steady walking windows"
+                    : pass == 1 ? "no window has a walk's foot pattern: the lowest seam among "
+                                  "the windows at half the peak speed or more"
+                                : "no window reaches half the peak speed: the lowest seam";
+    }
+    if (chosen >= 0) {
+      candidates[chosen].chosen = true;
+      best_a = candidates[chosen].source_first - first;
+      best_p = candidates[chosen].source_last - candidates[chosen].source_first;
+      best_seam = candidates[chosen].seam_error;
+      mode = Mode::kWindow;
+    }
   }
   if (mode != Mode::kWindow) {
     const float dup = pose_distance(feat, f_count - 1, 0);
@@ -638,6 +723,9 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   out.report.source_first = first + best_a;
   out.report.source_last = first + best_a + pw - (mode == Mode::kWrap ? 1 : 0);
   out.report.root_motion_derived = derived;
+  out.report.peak_speed_mps = peak_speed;
+  out.report.selection = selection;
+  out.report.candidates = std::move(candidates);
   return out;
 }
 
@@ -654,6 +742,11 @@ std::string format_cycle_report(const CycleAnalysis& a) {
                 r.root_motion_derived ? "derived from the stance feet" : "from the hips",
                 r.leg_length_m, 100.0f * r.double_support_fraction);
   o << buf;
+  if (!r.candidates.empty()) {
+    std::snprintf(buf, sizeof buf, "chosen from %zu candidate windows (peak walking speed %.3f m/s): ",
+                  r.candidates.size(), r.peak_speed_mps);
+    o << buf << r.selection << "\n";
+  }
   static const char kLetter[] = {'F', 'L', 'S', 'D'};
   for (int side : {static_cast<int>(Side::kRight), static_cast<int>(Side::kLeft)}) {
     std::snprintf(buf, sizeof buf, "%-5s stance %.1f %%  ", side_name(static_cast<Side>(side)),
@@ -695,6 +788,22 @@ std::string cycle_report_json(const CycleReport& r, int indent) {
     for (const PhaseInterval& p : r.feet[side].phases)
       f["phases"].push_back({{"phase", foot_phase_name(p.phase)}, {"start", p.start}, {"end", p.end}});
     j["feet"][side_name(static_cast<Side>(side))] = f;
+  }
+  j["peak_walking_speed_mps"] = r.peak_speed_mps;
+  j["selection"] = r.selection;
+  j["candidates"] = nlohmann::json::array();
+  for (const CycleCandidate& c : r.candidates) {
+    nlohmann::ordered_json o;
+    o["source_frames"] = {c.source_first, c.source_last};
+    o["speed_mps"] = c.speed_mps;
+    o["seam_error"] = c.seam_error;
+    o["seam_score"] = c.seam_score;
+    o["double_support_fraction"] = c.double_support_fraction;
+    o["steady"] = c.steady;
+    o["walking"] = c.walking;
+    o["chosen"] = c.chosen;
+    if (!c.rejected.empty()) o["rejected"] = c.rejected;
+    j["candidates"].push_back(o);
   }
   return j.dump(indent);
 }

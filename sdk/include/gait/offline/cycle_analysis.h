@@ -21,7 +21,8 @@ struct CycleAnalysisOptions {
   float contact_height = 0.05f;
   // Contact: horizontal speed below this fraction of the fastest foot speed.
   float contact_speed = 0.35f;
-  // Source frames to search, inclusive; -1 = the whole clip.
+  // Source frames to search, inclusive; -1 = the whole clip. In a longer
+  // take the cycle comes from its steady walking part (see CycleCandidate).
   int first_frame = -1;
   int last_frame = -1;
 };
@@ -36,6 +37,22 @@ struct PhaseInterval {
 struct FootReport {
   float stance_fraction = 0.0f;  // Landing + Supporting + Departing
   std::vector<PhaseInterval> phases;  // in time order from frame 0
+};
+
+// One window of a take the cycle could come from: the start frames whose
+// seam matches best within a quarter period either side, each with its best
+// period.
+struct CycleCandidate {
+  int source_first = 0;  // source frames [first, last]; last is identified with first
+  int source_last = 0;
+  float speed_mps = 0.0f;   // the hips' travel over the window / its duration
+  float seam_error = 0.0f;  // largest joint mismatch (m) between its first and last frame
+  float seam_score = 0.0f;  // what the choice minimizes: the seam plus the next frame's (m)
+  float double_support_fraction = 0.0f;  // frames with both feet down (source contacts)
+  bool steady = false;   // speed >= half the take's peak walking speed
+  bool walking = false;  // each foot down and up, a double support, each foot alone in turn
+  bool chosen = false;
+  std::string rejected;  // why not, for a steady/walking failure; empty otherwise
 };
 
 struct CycleReport {
@@ -53,6 +70,12 @@ struct CycleReport {
   float double_support_fraction = 0.0f;
   float leg_length_m = 0.0f;
   FootReport feet[kSideCount];  // indexed by Side
+  // How the window was chosen in a take longer than one cycle: the fastest
+  // one-period window's speed, the rule that chose, and every candidate
+  // (empty when the whole clip is the cycle).
+  float peak_speed_mps = 0.0f;
+  std::string selection;
+  std::vector<CycleCandidate> candidates;
 };
 
 struct CycleAnalysis {
