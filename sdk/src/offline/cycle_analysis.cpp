@@ -558,11 +558,18 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
       }
       const float frames = static_cast<float>(starts[a].p);
       c.double_support_fraction = both / frames;
-      c.steady = c.speed_mps >= 0.5f * peak_speed;
+      // Steady: at half the peak speed or more, and neither speeding up nor
+      // slowing down (its two halves, one step each, within 20 %).
+      const int half = starts[a].p / 2;
+      const float v0 = window_speed(a, half), v1 = window_speed(a + half, starts[a].p - half);
+      c.speed_change = c.speed_mps > 0.0f ? std::abs(v1 - v0) / c.speed_mps : 0.0f;
+      c.steady = c.speed_mps >= 0.5f * peak_speed && c.speed_change <= 0.2f;
       c.walking = both > 0 && only[0] > 0 && only[1] > 0 && down[0] < starts[a].p &&
                   down[1] < starts[a].p && none <= 0.15f * frames;
-      if (!c.steady)
+      if (c.speed_mps < 0.5f * peak_speed)
         c.rejected = "slower than half the peak walking speed";
+      else if (!c.steady)
+        c.rejected = "speeding up or slowing down";
       else if (!c.walking)
         c.rejected = both == 0 ? "no double support"
                      : (down[0] == starts[a].p || down[1] == starts[a].p)
@@ -572,19 +579,24 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
       candidates.push_back(c);
     }
     // The lowest seam among the steady walking windows; failing any, among
-    // the steady ones; failing those, the best seam of all.
+    // the steady ones, then those at half the peak speed; then of all.
     int chosen = -1;
-    for (int pass = 0; pass < 3 && chosen < 0; ++pass) {
+    for (int pass = 0; pass < 4 && chosen < 0; ++pass) {
       for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
         const CycleCandidate& c = candidates[k];
-        const bool ok = pass == 0 ? c.steady && c.walking : pass == 1 ? c.steady : true;
+        const bool fast = c.speed_mps >= 0.5f * peak_speed;
+        const bool ok = pass == 0   ? c.steady && c.walking
+                        : pass == 1 ? c.steady
+                        : pass == 2 ? fast
+                                    : true;
         if (ok && (chosen < 0 || c.seam_score < candidates[chosen].seam_score)) chosen = k;
       }
-      if (chosen >= 0)
-        selection = pass == 0   ? "the lowest seam among the steady walking windows"
-                    : pass == 1 ? "no window has a walk's foot pattern: the lowest seam among "
-                                  "the windows at half the peak speed or more"
-                                : "no window reaches half the peak speed: the lowest seam";
+      static const char* const kRule[4] = {
+          "the lowest seam among the steady walking windows",
+          "no window has a walk's foot pattern: the lowest seam among the steady windows",
+          "no window walks steadily: the lowest seam among those at half the peak speed or more",
+          "the lowest seam (no window reaches half the peak speed)"};
+      if (chosen >= 0) selection = kRule[pass];
     }
     if (chosen >= 0) {
       candidates[chosen].chosen = true;
@@ -798,6 +810,7 @@ std::string cycle_report_json(const CycleReport& r, int indent) {
     o["speed_mps"] = c.speed_mps;
     o["seam_error"] = c.seam_error;
     o["seam_score"] = c.seam_score;
+    o["speed_change"] = c.speed_change;
     o["double_support_fraction"] = c.double_support_fraction;
     o["steady"] = c.steady;
     o["walking"] = c.walking;

@@ -48,8 +48,11 @@ struct CycleCandidate {
   float speed_mps = 0.0f;   // the hips' travel over the window / its duration
   float seam_error = 0.0f;  // largest joint mismatch (m) between its first and last frame
   float seam_score = 0.0f;  // what the choice minimizes: the seam plus the next frame's (m)
+  // |speed of the second half - speed of the first| / speed (one step each).
+  float speed_change = 0.0f;
   float double_support_fraction = 0.0f;  // frames with both feet down (source contacts)
-  bool steady = false;   // speed >= half the take's peak walking speed
+  // speed >= half the take's peak walking speed and speed_change <= 0.2
+  bool steady = false;
   bool walking = false;  // each foot down and up, a double support, each foot alone in turn
   bool chosen = false;
   std::string rejected;  // why not, for a steady/walking failure; empty otherwise
