@@ -14,7 +14,8 @@ gtest_discover_tests(gait_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
 file(GLOB GAIT_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
 if(GAIT_INTEGRATION_TESTS)
   add_executable(gait_integration_tests ${GAIT_INTEGRATION_TESTS})
-  target_link_libraries(gait_integration_tests PRIVATE gait_offline gait_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  # tinygltf: the glTF variants tests write their inputs with it.
+  target_link_libraries(gait_integration_tests PRIVATE gait_offline gait_test_support GTest::gtest_main nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
   add_dependencies(gait_integration_tests gait_cli)
   gtest_discover_tests(gait_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
