@@ -65,6 +65,10 @@ void add_follow(CLI::App& app, int* exit_code) {
       ->required();
   cmd->add_option("--report", *report, "write the report JSON here");
   cmd->add_option("--export", *exp, "write the synthesized motion as .glb");
+  auto mesh = std::make_shared<std::string>();
+  cmd->add_option("--mesh", *mesh,
+                  "with --export: take the skinned mesh from this glTF (the file the asset was "
+                  "baked from); a .gait asset keeps no mesh");
   cmd->add_option("--min-quality", *min_quality, "minimum quality of the deformations used");
   cmd->callback([=] {
     Result<PathSpec> spec = load_path_json(*path);
@@ -108,6 +112,36 @@ void add_follow(CLI::App& app, int* exit_code) {
         return;
       }
     }
+    if (!exp->empty() && !mesh->empty()) {
+      // The mesh's joint indices refer to its file's skeleton: it must be the
+      // asset's, joint for joint.
+      ImportOptions mo;
+      mo.gltf.clip_name = opts->clip;
+      mo.gltf.clip_index = opts->clip_index;
+      Result<Character> m = import_character(*mesh, mo);
+      if (!m.ok()) {
+        *exit_code = fail(Status{m.status().code(), "--mesh: " + m.status().message()});
+        return;
+      }
+      if (!m->mesh) {
+        *exit_code = fail(Status{StatusCode::kNotFound, "--mesh " + *mesh + ": the file has no skinned mesh"});
+        return;
+      }
+      if (m->skeleton.names != (*asset)->cycle().skeleton.names) {
+        *exit_code = fail(Status{StatusCode::kInvalidArgument,
+                                 "--mesh " + *mesh + ": its skeleton (" +
+                                     std::to_string(m->skeleton.joint_count()) +
+                                     " joints) is not the asset's (" +
+                                     std::to_string((*asset)->cycle().skeleton.joint_count()) +
+                                     " joints): give the file the asset was baked from"});
+        return;
+      }
+      character = std::move(m).value();
+    }
+    if (!exp->empty() && !(character && character->mesh))
+      std::cerr << "gait: note: " << *exp
+                << " gets a skin and no mesh (viewers show nothing): a .gait asset keeps no "
+                   "mesh; give --mesh FILE, the glTF the asset was baked from\n";
     if (!exp->empty()) {
       if (Status st = export_follow_motion(**asset, character, g->record, *exp); !st.ok()) {
         *exit_code = fail(st);

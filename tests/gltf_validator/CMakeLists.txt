@@ -5,7 +5,7 @@
 find_program(GAIT_NODE_EXECUTABLE NAMES node nodejs DOC "Node.js, for the glTF validator tests")
 find_program(GAIT_NPM_EXECUTABLE NAMES npm DOC "npm, to install the glTF validator for its tests")
 
-set(_gait_validator_cases builtin cesiumman follow)
+set(_gait_validator_cases builtin cesiumman follow follow_asset)
 foreach(case IN LISTS _gait_validator_cases)
   add_test(NAME package.gltf_validator.${case}
     COMMAND ${CMAKE_COMMAND}

@@ -4,7 +4,7 @@
 # package-lock.json, into NODE_DIR inside the build tree, so a fresh CI build
 # directory gets it too.
 #
-# -D inputs: CASE (builtin | cesiumman | follow), GAIT (the program), NODE,
+# -D inputs: CASE (builtin | cesiumman | follow | follow_asset), GAIT (the program), NODE,
 # NPM (may be empty if not found at configure time), SOURCE_DIR (this folder),
 # NODE_DIR, OUT_DIR, DATA_DIR (default test data folder; $GAIT_TEST_DATA wins).
 # A skipped case prints GAIT_TEST_SKIPPED (the test's SKIP_REGULAR_EXPRESSION).
@@ -88,8 +88,18 @@ elseif(CASE STREQUAL "follow")
   file(REMOVE "${glb}")
   # Bakes the built-in walker first (5-10 s on 2 cores).
   run(follow "${GAIT}" follow --builtin --path "${SOURCE_DIR}/path.json" --export "${glb}")
+elseif(CASE STREQUAL "follow_asset")
+  # A .gait keeps no mesh: --mesh takes it from the file the asset was baked
+  # from (here the walker's own export). A small grid keeps the bake short.
+  set(glb "${OUT_DIR}/follow_asset.glb")
+  file(REMOVE "${glb}")
+  run(export "${GAIT}" export --builtin -o "${OUT_DIR}/walker_source.glb")
+  run(bake "${GAIT}" bake "${OUT_DIR}/walker_source.glb" -o "${OUT_DIR}/walker.gait"
+      --grid 9 9 5 3 --refine 0)
+  run(follow "${GAIT}" follow "${OUT_DIR}/walker.gait" --path "${SOURCE_DIR}/path.json"
+      --export "${glb}" --mesh "${OUT_DIR}/walker_source.glb")
 else()
-  message(FATAL_ERROR "unknown CASE '${CASE}' (builtin, cesiumman or follow)")
+  message(FATAL_ERROR "unknown CASE '${CASE}' (builtin, cesiumman, follow or follow_asset)")
 endif()
 if(NOT EXISTS "${glb}")
   message(FATAL_ERROR "gait reported success but wrote no ${glb}")
