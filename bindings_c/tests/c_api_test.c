@@ -10,6 +10,7 @@
 #include "gait.h" /* first: the header compiles on its own */
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1797,6 +1798,62 @@ typedef struct named_test {
   void (*run)(void);
 } named_test;
 
+/* first_frame/last_frame choose the source frames; a caller of the older
+ * header (struct_size without them) gets the whole clip. */
+static void test_frame_range(void) {
+  char path[1024];
+  gait_asset_bake_desc d;
+  gait_asset* whole = NULL;
+  gait_asset* part = NULL;
+  gait_asset* old = NULL;
+  gait_asset_info wi, pi, oi;
+  test_error e;
+  test_error_init(&e);
+  if (!have_data("bvh/cmu_02_01_walk.bvh", path, sizeof path)) return;
+  small_walker_bake_desc(&d);
+  d.source_path = path;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_bake(&d, &whole, &e.err));
+  /* The first 141 frames hold one cycle (frames 0..131), not the whole
+   * clip's best (frames 186..319): another cycle length. */
+  d.first_frame = 0;
+  d.last_frame = 140;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_bake(&d, &part, &e.err));
+  small_walker_bake_desc(&d);
+  d.source_path = path;
+  d.first_frame = 999; /* must not be read */
+  d.last_frame = 1000;
+  d.struct_size = (uint32_t)offsetof(gait_asset_bake_desc, first_frame);
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_bake(&d, &old, &e.err));
+  if (whole && part && old) {
+    memset(&wi, 0, sizeof wi);
+    memset(&pi, 0, sizeof pi);
+    memset(&oi, 0, sizeof oi);
+    CHECK_RESULT(GAIT_RESULT_OK, gait_asset_get_info(whole, &wi, NULL));
+    CHECK_RESULT(GAIT_RESULT_OK, gait_asset_get_info(part, &pi, NULL));
+    CHECK_RESULT(GAIT_RESULT_OK, gait_asset_get_info(old, &oi, NULL));
+    printf("  cmu_02_01 whole clip: cycle %.4f m in %.4f s; frames 0..140: %.4f m in %.4f s\n",
+           (double)wi.cycle_length, (double)wi.cycle_duration, (double)pi.cycle_length,
+           (double)pi.cycle_duration);
+    CHECK(fabsf(wi.cycle_length - pi.cycle_length) > 1e-3f);
+    CHECK(oi.cycle_length == wi.cycle_length && oi.frame_count == wi.frame_count);
+  }
+  gait_asset_destroy(whole);
+  gait_asset_destroy(part);
+  gait_asset_destroy(old);
+  small_walker_bake_desc(&d);
+  d.source_path = path;
+  d.first_frame = -1;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "negative first_frame");
+  d.first_frame = 50;
+  d.last_frame = 40;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "last_frame before first_frame");
+  d.first_frame = 100000;
+  d.last_frame = 0;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "first_frame past the clip");
+  d.struct_size = (uint32_t)offsetof(gait_asset_bake_desc, first_frame) + 4;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "a struct_size of neither header");
+}
+
 int main(void) {
   static const named_test tests[] = {
       {"version", test_version},
@@ -1822,6 +1879,7 @@ int main(void) {
       {"walk_walker", test_walk_walker},
       {"allocator_and_lifetime", test_allocator_and_lifetime},
       {"real_clips", test_real_clips},
+      {"frame_range", test_frame_range},
   };
   gait_asset_bake_desc d;
   test_error e;
