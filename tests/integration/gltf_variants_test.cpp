@@ -8,6 +8,7 @@
 #include <map>
 
 #include "clip_cases.h"
+#include "dialects.h"
 #include "gait/core/fk.h"
 #include "gait/offline/gltf_exporter.h"
 
@@ -102,43 +103,15 @@ TEST(GltfVariants, RenamedCesiumManAnalysesAsTheOriginal) {
   ASSERT_TRUE(legs.ok());
   Result<CycleAnalysis> base = analyze_cycle(*original, *legs);
   ASSERT_TRUE(base.ok());
-  struct Names {
-    const char* dialect;
-    const char* hips;
-    const char* role[2][4];
-  };
-  const Names dialects[] = {
-      {"3dsmax", "Hips", {{"LeftHip", "LeftKnee", "LeftAnkle", "LeftToe"},
-                          {"RightHip", "RightKnee", "RightAnkle", "RightToe"}}},
-      {"unreal", "pelvis", {{"thigh_l", "calf_l", "foot_l", "ball_l"}, {"thigh_r", "calf_r", "foot_r", "ball_r"}}},
-      {"asf_amc", "root", {{"lfemur", "ltibia", "lfoot", "ltoes"}, {"rfemur", "rtibia", "rfoot", "rtoes"}}},
-      {"vrm", "J_Bip_C_Hips",
-       {{"J_Bip_L_UpperLeg", "J_Bip_L_LowerLeg", "J_Bip_L_Foot", "J_Bip_L_ToeBase"},
-        {"J_Bip_R_UpperLeg", "J_Bip_R_LowerLeg", "J_Bip_R_Foot", "J_Bip_R_ToeBase"}}},
-      {"mixamo", "mixamorig:Hips",
-       {{"mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot", "mixamorig:LeftToeBase"},
-        {"mixamorig:RightUpLeg", "mixamorig:RightLeg", "mixamorig:RightFoot", "mixamorig:RightToeBase"}}},
-      {"numbered", nullptr, {{}, {}}},
-  };
   const fs::path dir = test::temp_dir("gltf_variants");
   const Skeleton& s = original->skeleton;
-  for (const Names& d : dialects) {
-    SCOPED_TRACE(d.dialect);
-    std::map<std::string, std::string> rename;
-    for (int j = 0; j < s.joint_count(); ++j) rename[s.names[j]] = "bone_" + std::to_string(100 + j);
-    if (d.hips) {
-      rename[s.names[legs->hips]] = d.hips;
-      for (int side = 0; side < kSideCount; ++side) {
-        const LegJoints& l = legs->legs[side];
-        const int roles[4] = {l.upper, l.lower, l.foot, l.toe};
-        for (int r = 0; r < 4; ++r)
-          if (roles[r] != kNoJoint) rename[s.names[roles[r]]] = d.role[side][r];
-      }
-    }
+  for (const test::Dialect& d : test::dialects()) {
+    SCOPED_TRACE(d.name);
+    std::map<std::string, std::string> rename = test::rename_map(s, *legs, d);
     tinygltf::Model m = load(cesium(data));
     for (tinygltf::Node& n : m.nodes)
       if (rename.count(n.name)) n.name = rename[n.name];
-    const fs::path out = dir / (std::string("CesiumMan_") + d.dialect + ".glb");
+    const fs::path out = dir / (std::string("CesiumMan_") + d.name + ".glb");
     save(m, out);
     Result<Character> ch = import(out);
     ASSERT_TRUE(ch.ok()) << ch.status().to_string();
@@ -157,7 +130,7 @@ TEST(GltfVariants, RenamedCesiumManAnalysesAsTheOriginal) {
     expect_same_clip(*ch, *original, 0.0f);
     std::printf("[any-walk] CesiumMan  %-9s left %s>%s>%s>%s | %d frames, source %d..%d, stride "
                 "%.4f m, %.4f m/s | %s\n",
-                d.dialect, ch->skeleton.names[l2->legs[0].upper].c_str(),
+                d.name, ch->skeleton.names[l2->legs[0].upper].c_str(),
                 ch->skeleton.names[l2->legs[0].lower].c_str(),
                 ch->skeleton.names[l2->legs[0].foot].c_str(),
                 ch->skeleton.names[l2->legs[0].toe].c_str(), a->report.frames,
