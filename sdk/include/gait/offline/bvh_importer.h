@@ -69,7 +69,8 @@ Result<Character> parse_bvh(std::string_view text, const std::string& source_nam
                             const BvhImportOptions& options = {});
 
 // Metres per unit of a skeleton in file units (rest translations as read,
-// any up axis). The leg (upper -> lower -> foot, found with detect_leg_map)
+// any up axis). The leg (upper -> lower -> foot, found by structure with +Y or
+// +Z up, whichever the legs stand along)
 // is scaled to 0.9 m; when that lands within 30% of a recognizable unit
 // (millimetres 0.001, centimetres 0.01, inches 0.0254, CMU units 0.056444 =
 // (1/0.45) * 2.54 / 100, metres 1) the exact unit is returned instead. Without
