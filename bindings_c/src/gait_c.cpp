@@ -524,43 +524,22 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
                        "gait_asset_bake_desc.bvh_scale must be finite and >= 0 (0 = detect), got " +
                            num(desc->bvh_scale));
 
-    // 1. Import.
-    gait::Character character;
-    const bool builtin = !desc->source_path || !desc->source_path[0];
-    if (builtin) {
-      character = gait::builtin_character();
-    } else {
-      gait::ImportOptions im;
-      if (desc->clip_name) im.gltf.clip_name = desc->clip_name;
-      im.bvh.scale = desc->bvh_scale;
-      im.bvh.up = desc->bvh_up == GAIT_UP_AXIS_Y   ? gait::UpAxis::kY
-                  : desc->bvh_up == GAIT_UP_AXIS_Z ? gait::UpAxis::kZ
-                                                   : gait::UpAxis::kAuto;
-      Result<gait::Character> ch = gait::import_character(desc->source_path, im);
-      if (!ch.ok()) return call.fail(ch.status());
-      character = std::move(ch).value();
-    }
-    // 2. Legs.
-    gait::LegMapNames names;
-    if (desc->legs && desc->legs[0]) {
-      Result<gait::LegMapNames> parsed = gait::parse_leg_map_names(desc->legs);
-      if (!parsed.ok())
-        return call.fail(to_result(parsed.status().code()),
-                         "gait_asset_bake_desc.legs: " + parsed.status().message());
-      names = *parsed;
-    }
-    Result<gait::LegMap> legs = gait::detect_leg_map(character, names);
-    if (!legs.ok())
-      return call.fail(to_result(legs.status().code()),
-                       character.source + ": " + legs.status().message());
-    // 3. Cycle.
-    gait::CycleAnalysisOptions ao;
-    ao.first_frame = first_frame;
-    ao.last_frame = last_frame <= 0 ? -1 : last_frame;
-    Result<gait::CycleAnalysis> analysis = gait::analyze_cycle(character, *legs, ao);
-    if (!analysis.ok())
-      return call.fail(to_result(analysis.status().code()),
-                       character.source + ": " + analysis.status().message());
+    // 1. Import, legs, cycle.
+    gait::CycleSource src;
+    if (desc->source_path && desc->source_path[0]) src.path = desc->source_path;
+    if (desc->clip_name) src.import.gltf.clip_name = desc->clip_name;
+    src.import.bvh.scale = desc->bvh_scale;
+    src.import.bvh.up = desc->bvh_up == GAIT_UP_AXIS_Y   ? gait::UpAxis::kY
+                        : desc->bvh_up == GAIT_UP_AXIS_Z ? gait::UpAxis::kZ
+                                                         : gait::UpAxis::kAuto;
+    if (desc->legs) src.legs = desc->legs;
+    src.legs_field = "gait_asset_bake_desc.legs";
+    src.analysis.first_frame = first_frame;
+    src.analysis.last_frame = last_frame <= 0 ? -1 : last_frame;
+    Result<gait::LoadedCycle> loaded = gait::import_and_analyze(src);
+    if (!loaded.ok()) return call.fail(loaded.status());
+    const gait::Character& character = loaded->character;
+    const gait::CycleAnalysis* analysis = &loaded->analysis;
     const gait::CycleReport& rep = analysis->report;
     call.log(GAIT_LOG_LEVEL_INFO, "%s: cycle of %d frames at %.1f fps, %.2f m/s, stride %.2f m",
              character.source.c_str(), rep.frames, static_cast<double>(rep.fps),

@@ -76,31 +76,15 @@ void BackgroundLoader::run(LoadRequest request) {
     busy_ = false;
   };
   auto out = std::make_shared<LoadedCharacter>();
-  if (request.path.empty()) {
-    out->character = builtin_character();
-  } else {
-    ImportOptions io;
-    io.gltf.clip_name = request.clip;
-    Result<Character> ch = import_character(request.path, io);
-    if (!ch.ok()) return finish(ch.status());
-    out->character = std::move(ch).value();
-  }
-  set_stage("analysing the cycle");
-  LegMapNames names;
-  if (!request.legs.empty()) {
-    Result<LegMapNames> parsed = parse_leg_map_names(request.legs);
-    if (!parsed.ok()) return finish(parsed.status());
-    names = *parsed;
-  }
-  Result<LegMap> legs = detect_leg_map(out->character, names);
-  if (!legs.ok())
-    return finish(Status{legs.status().code(),
-                         out->character.source + ": " + legs.status().message()});
-  Result<CycleAnalysis> analysis = analyze_cycle(out->character, *legs);
-  if (!analysis.ok())
-    return finish(Status{analysis.status().code(),
-                         out->character.source + ": " + analysis.status().message()});
-  out->analysis = std::move(analysis).value();
+  set_stage("importing and analysing the cycle");
+  CycleSource src;
+  src.path = request.path;
+  src.import.gltf.clip_name = request.clip;
+  src.legs = request.legs;
+  Result<LoadedCycle> loaded = import_and_analyze(src);
+  if (!loaded.ok()) return finish(loaded.status());
+  out->character = std::move(loaded->character);
+  out->analysis = std::move(loaded->analysis);
 
   set_stage("baking the quality space");
   BakeOptions bo;

@@ -41,41 +41,23 @@ Result<std::pair<int, int>> SourceOptions::frame_range() const {
 }
 
 Result<LoadedSource> load_source(const SourceOptions& o) {
-  LoadedSource out;
-  if (o.use_builtin()) {
-    if (!o.file.empty())
-      return Status{StatusCode::kInvalidArgument, "give a file or --builtin, not both"};
-    out.character = builtin_character();
-  } else {
-    ImportOptions io;
-    io.gltf.clip_name = o.clip;
-    io.gltf.clip_index = o.clip_index;
-    io.bvh.scale = o.scale;
-    io.bvh.up = o.up == "y" ? UpAxis::kY : o.up == "z" ? UpAxis::kZ : UpAxis::kAuto;
-    Result<Character> ch = import_character(o.file, io);
-    if (!ch.ok()) return ch.status();
-    out.character = std::move(ch).value();
-  }
-  LegMapNames names;
-  if (!o.legs.empty()) {
-    Result<LegMapNames> parsed = parse_leg_map_names(o.legs);
-    if (!parsed.ok()) return parsed.status();
-    names = *parsed;
-  }
+  if (o.use_builtin() && !o.file.empty())
+    return Status{StatusCode::kInvalidArgument, "give a file or --builtin, not both"};
   Result<std::pair<int, int>> range = o.frame_range();
   if (!range.ok()) return range.status();
-  Result<LegMap> legs = detect_leg_map(out.character, names);
-  if (!legs.ok())
-    return Status{legs.status().code(), out.character.source + ": " + legs.status().message()};
-  CycleAnalysisOptions ao;
-  ao.first_frame = range->first;
-  ao.last_frame = range->second;
-  Result<CycleAnalysis> analysis = analyze_cycle(out.character, *legs, ao);
-  if (!analysis.ok())
-    return Status{analysis.status().code(),
-                  out.character.source + ": " + analysis.status().message()};
-  out.analysis = std::move(analysis).value();
-  return out;
+  CycleSource src;
+  if (!o.use_builtin()) src.path = o.file;
+  src.import.gltf.clip_name = o.clip;
+  src.import.gltf.clip_index = o.clip_index;
+  src.import.bvh.scale = o.scale;
+  src.import.bvh.up = o.up == "y" ? UpAxis::kY : o.up == "z" ? UpAxis::kZ : UpAxis::kAuto;
+  src.legs = o.legs;
+  src.legs_field = "--legs";
+  src.analysis.first_frame = range->first;
+  src.analysis.last_frame = range->second;
+  Result<LoadedCycle> loaded = import_and_analyze(src);
+  if (!loaded.ok()) return loaded.status();
+  return LoadedSource{std::move(loaded->character), std::move(loaded->analysis)};
 }
 
 int fail(const Status& status) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "gait/offline/builtin_walker.h"
+#include "gait/offline/leg_map_detect.h"
 
 namespace gait {
 
@@ -24,5 +25,32 @@ Result<Character> import_character(const std::string& path, const ImportOptions&
 }
 
 Character builtin_character() { return make_builtin_walker(); }
+
+Result<LoadedCycle> import_and_analyze(const CycleSource& source) {
+  LoadedCycle out;
+  if (source.path.empty()) {
+    out.character = builtin_character();
+  } else {
+    Result<Character> ch = import_character(source.path, source.import);
+    if (!ch.ok()) return ch.status();
+    out.character = std::move(ch).value();
+  }
+  LegMapNames names;
+  if (!source.legs.empty()) {
+    Result<LegMapNames> parsed = parse_leg_map_names(source.legs);
+    if (!parsed.ok())
+      return Status{parsed.status().code(), source.legs_field + ": " + parsed.status().message()};
+    names = *parsed;
+  }
+  Result<LegMap> legs = detect_leg_map(out.character, names);
+  if (!legs.ok())
+    return Status{legs.status().code(), out.character.source + ": " + legs.status().message()};
+  Result<CycleAnalysis> analysis = analyze_cycle(out.character, *legs, source.analysis);
+  if (!analysis.ok())
+    return Status{analysis.status().code(),
+                  out.character.source + ": " + analysis.status().message()};
+  out.analysis = std::move(analysis).value();
+  return out;
+}
 
 }  // namespace gait
