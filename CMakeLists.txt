@@ -42,5 +42,5 @@ if(GAIT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install rules and the find_package(gait) / pkg-config packages (issue 7).
+# Install rules and the find_package(gait) / pkg-config packages.
 include(cmake/GaitInstall.cmake)

@@ -1,4 +1,4 @@
-# Install rules and the CMake/pkg-config packages of Gait (issue 7).
+# Install rules and the CMake/pkg-config packages of Gait.
 #
 # Included once, at the end of the top-level CMakeLists.txt, so every target
 # (sdk/, bindings_c/, tools) exists when it runs. It installs

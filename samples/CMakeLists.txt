@@ -1,5 +1,5 @@
-# Samples: see issue 6.
-# walk_to_click (issue 6) skips itself, with a message, without GLFW, Dear ImGui
+# Samples: walk_to_click (GLFW + Dear ImGui) and c_embed (the C API).
+# walk_to_click skips itself, with a message, without GLFW, Dear ImGui
 # or epoxy. The top level calls enable_testing() only after adding samples/, so
 # without this line ctest never sees the tests below this folder.
 if(GAIT_BUILD_TESTS)

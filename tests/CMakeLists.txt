@@ -31,7 +31,7 @@ if(GAIT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# README command one's main job, end to end (issue 7).
+# README command one's main job, end to end.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME demo.end_to_end

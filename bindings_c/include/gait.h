@@ -182,7 +182,7 @@ typedef struct gait_mat4 {
   float m[16];
 } gait_mat4;
 
-/* The deformation parameters p of the cycle (DESIGN.md step 4). */
+/* The deformation parameters p of the cycle (docs/concepts.md, "The deformations"). */
 typedef struct gait_params {
   float turn;    /* path rotation per cycle (rad); + turns left (about +Y) */
   float stride;  /* scale of the root displacement (>= 0) */

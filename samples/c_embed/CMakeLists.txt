@@ -1,4 +1,4 @@
-# c_embed (issue 5): the C API embedded in a minimal engine-like C program
+# c_embed: the C API embedded in a minimal engine-like C program
 # (C99, strict warnings), linked against the shared libgait_c.so.
 if(NOT TARGET gait_c_shared)
   message(STATUS "c_embed: skipped, the C API (bindings_c/) is not built")

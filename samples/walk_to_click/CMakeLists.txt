@@ -1,4 +1,4 @@
-# walk_to_click: the click-to-walk sample (issue 6). Needs GLFW 3.3, Dear
+# walk_to_click: the click-to-walk sample. Needs GLFW 3.3, Dear
 # ImGui (Debian's libimgui-dev, which has the GLFW and OpenGL 3 backends
 # compiled into libimgui.a), libepoxy and stb; without them it is skipped and
 # the rest of the project still configures.

@@ -33,15 +33,15 @@ struct SourceOptions {
   Result<std::pair<int, int>> frame_range() const;
 };
 
-// Imports the character and analyses its cycle; prints the error and
-// returns false on failure.
 struct LoadedSource {
   Character character;
   CycleAnalysis analysis;
 };
+// Imports the character and analyses its cycle (import_and_analyze()); the
+// error, if any, is returned for the caller to print.
 Result<LoadedSource> load_source(const SourceOptions& options);
 
- // The parameter box of `gait bake` and `gait demo` (degrees on the command line).
+// The parameter box of `gait bake` and `gait demo` (degrees on the command line).
 struct BakeCliOptions {
   std::vector<float> turn{-180.0f, 180.0f};
   std::vector<float> stride{0.0f, 2.5f};

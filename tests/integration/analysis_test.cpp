@@ -1,4 +1,4 @@
-// Cycle analysis on every real clip and the built-in walker (issue 2).
+// Cycle analysis on every real clip and the built-in walker.
 #include <gtest/gtest.h>
 
 #include "clip_cases.h"

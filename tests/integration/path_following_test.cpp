@@ -1,4 +1,4 @@
-// The automated path-following suite (issue 4): every scenario on every
+// The automated path-following suite: every scenario on every
 // clip, with the baselines B0 and B1 on the same scenario.
 #include <gtest/gtest.h>
 
@@ -68,7 +68,7 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     collision_ticks += g.leg_collision_ticks;
     ticks += g.ticks;
   }
-  // Known shortfall, tracked in issue 4's note rather than hidden: the
+  // Known shortfall, recorded rather than hidden (docs/limitations.md): the
   // soft-weighted skate is not 10x below B0 (the swing foot's pass near the
   // ground, the same animation for every method, dominates it).
   RecordProperty("skate_10x_scenarios", skate_10x);

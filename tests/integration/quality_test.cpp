@@ -1,4 +1,4 @@
-// The quality of deformations on every clip (issue 3).
+// The quality of deformations on every clip.
 #include <gtest/gtest.h>
 
 #include "clip_cases.h"

@@ -257,8 +257,8 @@ TEST(FuzzRegressionAsset, AbsurdFrameRate) {
   expect_rejected(b, "cycle fps must be in [1, 1000]");
 }
 
-// Finding 12 (gait_fuzz_asset, session 4: "non-finite deformation parameters
-// after tick"). The loader accepted any fps in (0, 1000]; at fps = 2.2e-38
+// Finding 12 (gait_fuzz_asset: "non-finite deformation parameters after
+// tick"). The loader accepted any fps in (0, 1000]; at fps = 2.2e-38
 // the cycle's duration (frame_count / fps) is infinite, and the Controller's
 // turn per cycle became NaN on the first tick (fps 1e-10 and 1e-30 did the
 // same on the fuzzer's asset; 1e-3 walked). Refused at load now.

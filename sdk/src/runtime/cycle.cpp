@@ -25,9 +25,10 @@ float Cycle::cycle_length() const {
 Status Cycle::validate() const {
   GAIT_RETURN_IF_ERROR(skeleton.validate());
   GAIT_RETURN_IF_ERROR(legs.validate(skeleton));
-  // Bounded both ways (fuzz findings): a huge fps hung advance_path, and a
-  // tiny one (2.2e-38) made the cycle's duration frame_count / fps overflow
-  // to infinity, and the turn per cycle NaN (infinity x 0).
+  // Bounded both ways: a huge fps would make a tick advance the cycle by
+  // more frames than advance_path can count, and a tiny one (2.2e-38) makes
+  // the cycle's duration frame_count / fps overflow to infinity and the turn
+  // per cycle NaN (infinity x 0).
   if (!(fps >= 1.0f) || !(fps <= 1000.0f))
     return {StatusCode::kInvalidArgument, "cycle fps must be in [1, 1000]"};
   if (frame_count < 4)
@@ -40,7 +41,7 @@ Status Cycle::validate() const {
   for (const auto& p : phases)
     if (p.size() != static_cast<size_t>(frame_count))
       return {StatusCode::kInvalidArgument, "cycle needs N phases per foot"};
-  for (const RootFrame& r : root)  // bounded: a huge finite root overflowed IK (fuzz finding)
+  for (const RootFrame& r : root)  // bounded: a huge finite root would overflow the IK
     if (!(std::abs(r.x) <= 1e4f) || !(std::abs(r.z) <= 1e4f) || !std::isfinite(r.yaw))
       return {StatusCode::kInvalidArgument, "cycle root trajectory is not finite or beyond 10 km"};
   return Status::Ok();

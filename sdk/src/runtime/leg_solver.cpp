@@ -30,7 +30,8 @@ constexpr float kToeLiftSpan = 0.03f;
 // release is forced over progress [kDepartForceFrom, 1]. Later means less
 // skate (the toe is higher when the planted-to-FK gap is crossed) but a
 // faster catch-up of that gap, i.e. larger joint accelerations (pops); 0.7
-// keeps the suite's pops at or below the previous fixed [0.5, 1] blend.
+// keeps the path-following suite's pops at or below those of a release over
+// the whole second half of Departing.
 constexpr float kDepartForceFrom = 0.7f;
 
 float smoothstep(float x) {
@@ -289,8 +290,8 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
       n = apart / a;
     }
     // At most 10 cm a pass: legs deeper in each other than that are not a
-    // transition to smooth over (and absurd radii from a hostile asset must
-    // not throw the foot to infinity: fuzz finding, regression_test.cpp).
+    // transition to smooth over, and absurd radii from a hostile asset must
+    // not throw the foot to infinity.
     // The foot moves the closest point of its leg by about the point's
     // share of the hip-to-ankle length (the leg swings from the hip): a
     // knee or thigh that touches needs the foot pushed further (by at most

@@ -21,8 +21,8 @@ Status validate_settings(const QualitySettings& s) {
               "quality settings must be finite and non-negative"};
   if (s.soft_ik_start <= 0.5f || s.soft_ik_start > 1.0f)
     return {StatusCode::kOutOfRange, "soft_ik_start must be in (0.5, 1]"};
-  // Radii are fractions of the leg length (fuzz finding: a foot radius of
-  // 1e36 threw the run-time clearance push to infinity).
+  // Radii are fractions of the leg length (a foot radius of 1e36 would
+  // throw the run-time clearance push to infinity).
   if (s.thigh_radius > 0.5f || s.shin_radius > 0.5f || s.foot_radius > 0.5f)
     return {StatusCode::kOutOfRange, "capsule radii must be at most 0.5 (of the leg length)"};
   return Status::Ok();
@@ -67,9 +67,9 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
   for (int f = 0; f < n; ++f)
     local_to_model_unchecked(c.skeleton.parents, c.frame(f),
                              std::span(a->model_.data() + static_cast<size_t>(f) * j, j));
-  // Fuzz findings (tests/unit/regression_test.cpp): absurd but finite
-  // transforms in a loadable asset (huge or zero scales, huge offsets or
-  // quaternions) overflowed FK and IK to NaN at run time. Each local and
+  // Absurd but finite transforms in a loadable asset (huge or zero scales,
+  // huge offsets or quaternions) would overflow FK and IK to NaN at run
+  // time (tests/unit/regression_test.cpp). Each local and
   // model-space transform must be within 10 km, with scales of 0.001..1000
   // (either sign) and a near-unit rotation.
   auto sane = [](const Transform& t) {

@@ -1,5 +1,5 @@
 // Math vocabulary: GLM aliases, rigid transforms and yaw helpers.
-// Conventions (DESIGN.md): metres, seconds, radians; Y up, right-handed;
+// Conventions (docs/architecture.md): metres, seconds, radians; Y up, right-handed;
 // yaw about +Y; a yaw of 0 faces +Z. glm::quat's constructor is (w, x, y, z).
 #pragma once
 

@@ -1,5 +1,5 @@
 // Status and Result<T>: how every fallible Gait call reports failure.
-// No exceptions cross the public boundary (STYLE.md).
+// No exceptions cross the public boundary (docs/contributing.md).
 #pragma once
 
 #include <optional>

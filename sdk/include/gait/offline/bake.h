@@ -1,4 +1,4 @@
-// Bake (DESIGN.md step 7): sample the parameter box, judge every sample
+// Bake: sample the parameter box, judge every sample
 // with evaluate_quality(), refine near the valid boundary, and return the
 // immutable MotionAsset the run time uses.
 #pragma once

@@ -1,4 +1,4 @@
-// Cycle analysis (DESIGN.md step 3): from an imported clip to one
+// Cycle analysis (docs/concepts.md, "The cycle"): from an imported clip to one
 // self-concatenating, loop-closed Cycle with the four foot phases per foot.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Path following, measured (DESIGN.md, Measures): drive a Controller along a
+// Path following, measured (docs/architecture.md, "Measures"): drive a Controller along a
 // path with a PathFollower at a fixed tick and record foot skate, planted
 // drift, path error, arrival, responsiveness, pops, IK failures, leg
 // collisions and ground penetration. Used by `gait follow`, the automated
@@ -89,7 +89,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
 std::string follow_report_json(const FollowMeasures& gait, const FollowMeasures* b0,
                                const FollowMeasures* b1, int indent = 2);
 
-// The standard scenarios of the path-following suite (DESIGN.md, issue 4):
+// The standard scenarios of the path-following suite:
 // straight, corner, U-turn, circles r = 1, 2, 5 m, figure-8, zigzag, speed
 // changes, strafe, and `random_count` random click sequences from fixed seeds.
 std::vector<PathSpec> standard_scenarios(int random_count = 20);

@@ -1,4 +1,4 @@
-// The bake's human-facing outputs (DESIGN.md step 7): coverage statistics
+// The bake's human-facing outputs: coverage statistics
 // of the quality space (valid fraction overall and per axis, the valid speed
 // range at each turn rate and facing offset) and PNG heat maps of 2D slices
 // through it — the paper's "danger areas".

@@ -1,5 +1,5 @@
 // The paper's deformations of the root trajectory, plus cadence
-// (DESIGN.md step 4), as pure functions of the cycle and the parameters.
+// (docs/concepts.md, "The deformations"), as pure functions of the cycle and the parameters.
 #pragma once
 
 #include "gait/core/math.h"

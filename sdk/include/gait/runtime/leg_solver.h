@@ -1,4 +1,4 @@
-// Foot repair per phase (DESIGN.md step 5), shared by the quality bake and
+// Foot repair per phase (docs/concepts.md, "Foot repair"), shared by the quality bake and
 // the run-time controller so both judge and play the same motion:
 // Flying = the deformed FK foot; Landing = blend from FK to the lock;
 // Supporting = the lock, fixed in world space; Departing = the toe kept

@@ -1,6 +1,6 @@
 // ParamIndex: a FLANN k-d tree over the valid quality samples of an asset,
 // keyed by outcome (what a deformation does), so a desired motion finds the
-// nearest deformation that keeps the chosen quality (DESIGN.md step 8).
+// nearest deformation that keeps the chosen quality.
 //
 // The key of an outcome o is 4-D and normalized, so one unit on each axis
 // counts the same:

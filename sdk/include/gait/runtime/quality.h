@@ -1,4 +1,4 @@
-// Quality of one deformation (DESIGN.md step 6): what a parameter vector p
+// Quality of one deformation (docs/quality-space.md): what a parameter vector p
 // does to the cycle (its outcome) and whether the repaired motion still
 // looks right (IK error, continuity, leg collision).
 #pragma once
