@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer builds of the test suite (issue #8).
+# Sanitizer builds of the test suite.
 #
 #   scripts/sanitizers.sh asan   ASan + UBSan build, every ctest test (unit,
 #                                integration, C API, fuzz seed replays and the

@@ -1,8 +1,13 @@
 include(GoogleTest)
 
-add_library(gait_test_support INTERFACE)
-target_include_directories(gait_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(gait_test_support INTERFACE
+# Shared test code (tests/test_support): where the real clips are, and the
+# fixtures several tests and benchmarks build.
+file(GLOB GAIT_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS test_support/*.cpp)
+add_library(gait_test_support STATIC ${GAIT_TEST_SUPPORT_SOURCES})
+target_link_libraries(gait_test_support PUBLIC gait_offline)
+target_include_directories(gait_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/test_support)
+target_compile_definitions(gait_test_support PUBLIC
   GAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAIT_BINARY_DIR="${PROJECT_BINARY_DIR}"
   GAIT_CLI_PATH="$<TARGET_FILE:gait_cli>")
 

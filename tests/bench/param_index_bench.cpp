@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gait/runtime/param_index.h"
+#include "synthetic_cycle.h"
 
 namespace gait {
 namespace {
@@ -22,29 +23,10 @@ namespace {
 constexpr int kFrames = 37;
 constexpr int kQueries = 4096;  // cycled through
 
-Transform make_transform(float tx, float ty, float tz) {
-  Transform t;
-  t.translation = Vec3(tx, ty, tz);
-  return t;
-}
-
 // Hips and two legs (upper/lower/foot/toe); each foot phase one circular run.
 Cycle make_cycle() {
-  Cycle c;
-  Skeleton& sk = c.skeleton;
-  sk.names = {"hips",        "left_upper",  "left_lower", "left_foot", "left_toe",
-              "right_upper", "right_lower", "right_foot", "right_toe"};
-  sk.parents = {-1, 0, 1, 2, 3, 0, 5, 6, 7};
-  sk.rest = {make_transform(0.0f, 0.9f, 0.0f),    make_transform(0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f), make_transform(-0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f)};
-  c.legs.hips = 0;
-  c.legs.legs[0] = {1, 2, 3, 4};
-  c.legs.legs[1] = {5, 6, 7, 8};
-  c.fps = 30.0f;
-  c.frame_count = kFrames;
+  Cycle c = test::two_leg_cycle(kFrames, 30.0f);
+  const Skeleton& sk = c.skeleton;
   for (int f = 0; f < kFrames; ++f) {
     std::vector<Transform> pose = sk.rest;
     const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(f) / kFrames;
@@ -55,17 +37,10 @@ Cycle make_cycle() {
   // 1.1 m/s: 0.0367 m per frame at 30 fps.
   for (int f = 0; f <= kFrames; ++f)
     c.root.push_back({0.0f, 1.1f / 30.0f * static_cast<float>(f), 0.0f});
-  for (int s = 0; s < kSideCount; ++s) {
-    c.phases[s].resize(kFrames);
-    const int offset = s == static_cast<int>(Side::kRight) ? 0 : kFrames / 2;
-    for (int f = 0; f < kFrames; ++f) {
-      const int g = (f + offset) % kFrames;  // 0..14 Flying, then contact
-      c.phases[s][f] = g < 15   ? FootPhase::kFlying
-                       : g < 19 ? FootPhase::kLanding
-                       : g < 32 ? FootPhase::kSupporting
-                                : FootPhase::kDeparting;
-    }
-  }
+  // 15 frames Flying, 4 Landing, 13 Supporting, 5 Departing; the left foot
+  // half a cycle later.
+  c.phases[static_cast<int>(Side::kRight)] = test::phase_runs(kFrames, 0, 15, 4, 13);
+  c.phases[static_cast<int>(Side::kLeft)] = test::phase_runs(kFrames, -(kFrames / 2), 15, 4, 13);
   return c;
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "gait/offline/asset_writer.h"
+#include "synthetic_cycle.h"
 #include "test_support.h"
 
 namespace gait {
@@ -43,30 +44,9 @@ constexpr uint64_t kSampleBytes = 53;
 // multiply-add), which give the same bits on every platform. Do not change
 // it without adding a new frozen file.
 
-Transform make_transform(float tx, float ty, float tz, float qw = 1.0f, float qx = 0.0f) {
-  Transform t;
-  t.translation = Vec3(tx, ty, tz);
-  t.rotation = Quat(qw, qx, 0.0f, 0.0f);
-  return t;
-}
-
 Cycle make_cycle() {
-  Cycle c;
-  Skeleton& sk = c.skeleton;
-  sk.names = {"hips",       "left_upper",  "left_lower", "left_foot", "left_toe",
-              "right_upper", "right_lower", "right_foot", "right_toe"};
-  sk.parents = {-1, 0, 1, 2, 3, 0, 5, 6, 7};
-  // +X is the character's left (it faces +Z, Y up, right-handed).
-  sk.rest = {make_transform(0.0f, 0.9f, 0.0f),    make_transform(0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f), make_transform(-0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f)};
-  c.legs.hips = 0;
-  c.legs.legs[0] = {1, 2, 3, 4};
-  c.legs.legs[1] = {5, 6, 7, 8};
-  c.fps = 30.0f;
-  c.frame_count = kFrames;
+  Cycle c = test::two_leg_cycle(kFrames, 30.0f);
+  const Skeleton& sk = c.skeleton;
 
   // Thigh swing about +X as (w, x) of unit quaternions, and hips height (m).
   static constexpr float kSwingW[kFrames] = {1.0f,        0.99498744f, 0.97979590f,

@@ -17,6 +17,7 @@
 #include "gait/offline/import.h"
 #include "gait/offline/leg_map_detect.h"
 #include "gait/runtime/controller.h"
+#include "walker_fixture.h"
 
 namespace gait {
 namespace {
@@ -64,19 +65,11 @@ std::shared_ptr<const ParamIndex> walker_index(Extras extras) {
     }
     ch.clip = c;
   }
-  Result<LegMap> legs = detect_leg_map(ch.skeleton);
-  if (!legs.ok()) return nullptr;
-  Result<CycleAnalysis> a = analyze_cycle(ch, *legs);
+  Result<CycleAnalysis> a = test::analysis_of(ch);
   if (!a.ok()) return nullptr;
-  BakeOptions o;
-  o.box.turn = {-1.5f, 1.5f, 7};
-  o.box.stride = {0.0f, 1.5f, 8};
-  o.box.facing = {-0.6f, 0.6f, 3};
-  o.box.cadence = {0.6f, 1.4f, 3};
-  o.box.refine_levels = 0;
-  Result<BakeResult> b = bake(a->cycle, o);
-  if (!b.ok()) return nullptr;
-  Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(b->asset);
+  std::shared_ptr<const MotionAsset> asset = test::small_bake(a->cycle);
+  if (!asset) return nullptr;
+  Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(asset);
   return index.ok() ? *index : nullptr;
 }
 

@@ -10,31 +10,13 @@
 #include <limits>
 #include <memory>
 
-#include "gait/offline/bake.h"
-#include "gait/offline/cycle_analysis.h"
-#include "gait/offline/import.h"
-#include "gait/offline/leg_map_detect.h"
 #include "gait/offline/quality_report.h"
+#include "walker_fixture.h"
 
 namespace gait {
 namespace {
 
-// The built-in walker baked on a small box (well under a second).
-std::shared_ptr<const MotionAsset> walker_asset() {
-  const Character ch = builtin_character();
-  Result<LegMap> legs = detect_leg_map(ch.skeleton);
-  if (!legs.ok()) return nullptr;
-  Result<CycleAnalysis> a = analyze_cycle(ch, *legs);
-  if (!a.ok()) return nullptr;
-  BakeOptions o;
-  o.box.turn = {-1.5f, 1.5f, 7};
-  o.box.stride = {0.0f, 1.5f, 8};
-  o.box.facing = {-0.6f, 0.6f, 3};
-  o.box.cadence = {0.6f, 1.4f, 3};
-  o.box.refine_levels = 0;
-  Result<BakeResult> b = bake(a->cycle, o);
-  return b.ok() ? b->asset : nullptr;
-}
+using test::small_walker_asset;
 
 std::shared_ptr<const ParamIndex> index_of(std::shared_ptr<const MotionAsset> asset,
                                            float min_quality) {
@@ -68,7 +50,7 @@ TEST(Envelope, TolerancesAreHalfAGridStepAtTheFastestCadence) {
 }
 
 TEST(Envelope, StraightWalkSpeedRangeIsTheBakeCoverages) {
-  const auto asset = walker_asset();
+  const auto asset = small_walker_asset();
   ASSERT_TRUE(asset);
   // min_quality 0: the index holds every valid sample, as the coverage counts.
   const auto index = index_of(asset, 0.0f);
@@ -84,7 +66,7 @@ TEST(Envelope, StraightWalkSpeedRangeIsTheBakeCoverages) {
 }
 
 TEST(Envelope, RangesComeFromTheQualifyingSamplesOnly) {
-  const auto asset = walker_asset();
+  const auto asset = small_walker_asset();
   ASSERT_TRUE(asset);
   const auto all = index_of(asset, 0.0f);
   ASSERT_TRUE(all);
@@ -117,7 +99,7 @@ TEST(Envelope, RangesComeFromTheQualifyingSamplesOnly) {
 }
 
 TEST(Envelope, ErrorsAndEmptyAnswers) {
-  const auto asset = walker_asset();
+  const auto asset = small_walker_asset();
   ASSERT_TRUE(asset);
   const auto index = index_of(asset, 0.5f);
   ASSERT_TRUE(index);
@@ -141,7 +123,7 @@ TEST(Envelope, ErrorsAndEmptyAnswers) {
 }
 
 TEST(Envelope, CheckMotionFindsTheIndexsNearestSample) {
-  const auto asset = walker_asset();
+  const auto asset = small_walker_asset();
   ASSERT_TRUE(asset);
   const auto index = index_of(asset, 0.5f);
   ASSERT_TRUE(index);

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "synthetic_cycle.h"
+
 namespace gait {
 namespace {
 
@@ -27,29 +29,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // upper/lower/foot/toe, 12 frames, walking along +Z, each foot phase one
 // circular run. The index only needs a valid asset around its samples.
 
-Transform make_transform(float tx, float ty, float tz) {
-  Transform t;
-  t.translation = Vec3(tx, ty, tz);
-  return t;
-}
-
 Cycle make_cycle() {
-  Cycle c;
-  Skeleton& sk = c.skeleton;
-  sk.names = {"hips",        "left_upper",  "left_lower", "left_foot", "left_toe",
-              "right_upper", "right_lower", "right_foot", "right_toe"};
-  sk.parents = {-1, 0, 1, 2, 3, 0, 5, 6, 7};
-  // +X is the character's left (it faces +Z, Y up, right-handed).
-  sk.rest = {make_transform(0.0f, 0.9f, 0.0f),    make_transform(0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f), make_transform(-0.1f, -0.05f, 0.0f),
-             make_transform(0.0f, -0.42f, 0.0f),  make_transform(0.0f, -0.42f, 0.0f),
-             make_transform(0.0f, -0.05f, 0.12f)};
-  c.legs.hips = 0;
-  c.legs.legs[0] = {1, 2, 3, 4};
-  c.legs.legs[1] = {5, 6, 7, 8};
-  c.fps = 30.0f;
-  c.frame_count = kFrames;
+  Cycle c = test::two_leg_cycle(kFrames, 30.0f);
+  const Skeleton& sk = c.skeleton;
   for (int f = 0; f < kFrames; ++f) {
     std::vector<Transform> pose = sk.rest;
     const float a = static_cast<float>(kTwoPi) * static_cast<float>(f) / kFrames;

@@ -13,19 +13,14 @@
 #include <vector>
 
 #include "gait/core/fk.h"
-#include "gait/offline/cycle_analysis.h"
-#include "gait/offline/import.h"
-#include "gait/offline/leg_map_detect.h"
 #include "gait/runtime/motion_asset.h"
+#include "walker_fixture.h"
 
 namespace gait {
 namespace {
 
 std::shared_ptr<const MotionAsset> walker_asset() {
-  const Character ch = builtin_character();
-  Result<LegMap> legs = detect_leg_map(ch.skeleton);
-  if (!legs.ok()) return nullptr;
-  Result<CycleAnalysis> a = analyze_cycle(ch, *legs);
+  Result<CycleAnalysis> a = test::walker_analysis();
   if (!a.ok()) return nullptr;
   Result<std::shared_ptr<const MotionAsset>> asset = MotionAsset::prepare(a->cycle, {});
   return asset.ok() ? *asset : nullptr;
