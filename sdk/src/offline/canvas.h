@@ -1,6 +1,6 @@
 // Internal (not installed): a small RGB raster for the SDK's PNG pictures —
 // the quality maps (quality_report.cpp) and the concept figures
-// (figures.cpp). Pixels are exact (no anti-aliasing), so tests can read a
+// (figure_*.cpp). Pixels are exact (no anti-aliasing), so tests can read a
 // colour back at a known place. Coordinates are pixels, y down, (0, 0) the
 // top-left pixel; everything is clipped to the canvas.
 #pragma once
