@@ -12,33 +12,19 @@
 
 namespace gait {
 
-using figure::check_params;
-using figure::discard_reason_text;
-using figure::draw_legend;
-using figure::finish;
-using figure::fmt;
-using figure::ground;
-using figure::kAxis;
-using figure::kBlack;
-using figure::kFacing;
-using figure::kFootColor;
-using figure::kFootOrder;
-using figure::kGrid;
-using figure::kGround;
-using figure::kLine;
-using figure::kMargin;
-using figure::kPath;
-using figure::kPathEnd;
-using figure::kRadToDeg;
-using figure::kText;
-using figure::legend_width;
-using figure::LegendItem;
-using figure::panel_name;
-using figure::path_states;
-using figure::prepare;
-using figure::signed_degrees;
-using figure::tick_text;
-using figure::tip_joint;
+std::vector<DeformParams> default_deformation_panels() {
+  return {
+      {0.0f, 1.0f, 0.0f, 1.0f},
+      {kPi / 2.0f, 1.0f, 0.0f, 1.0f},
+      {0.0f, 0.6f, 0.0f, 1.0f},
+      {0.0f, 1.0f, kPi / 6.0f, 1.0f},
+  };
+}
+
+}  // namespace gait
+
+namespace gait::figure {
+
 using raster::Canvas;
 using raster::kTextHeight;
 using raster::Rgb;
@@ -69,17 +55,8 @@ void draw_arrow(Canvas* cv, Vec2 from, Vec2 to, float thickness, Rgb c) {
 
 }  // namespace
 
-std::vector<DeformParams> default_deformation_panels() {
-  return {
-      {0.0f, 1.0f, 0.0f, 1.0f},
-      {kPi / 2.0f, 1.0f, 0.0f, 1.0f},
-      {0.0f, 0.6f, 0.0f, 1.0f},
-      {0.0f, 1.0f, kPi / 6.0f, 1.0f},
-  };
-}
-
-Result<DeformationFigure> render_deformation_figure(const Cycle& cycle, const std::string& label,
-                                                    std::span<const DeformParams> panels_in) {
+Result<DeformationFigure> render_deformations(const Cycle& cycle, const std::string& label,
+                                              std::span<const DeformParams> panels_in) {
   std::vector<DeformParams> params(panels_in.begin(), panels_in.end());
   if (params.empty()) params = default_deformation_panels();
   if (static_cast<int>(params.size()) > kMaxPanels)
@@ -209,8 +186,7 @@ Result<DeformationFigure> render_deformation_figure(const Cycle& cycle, const st
                               kMargin * 2 + (legend_two_rows ? legend_w / 2 + 120 : legend_w)});
   const int height = grid_top + rows * cell_h + 2 * kLine + kMargin;
   Canvas cv(width, height);
-  cv.text(kMargin, kMargin, title, kBlack);
-  cv.text(kMargin, kMargin + kLine, subtitle, kText);
+  draw_heading(&cv, title, subtitle);
   if (legend_two_rows) {
     const std::vector<LegendItem> first(legend.begin(), legend.begin() + 4);
     const std::vector<LegendItem> second(legend.begin() + 4, legend.end());
@@ -314,4 +290,4 @@ Result<DeformationFigure> render_deformation_figure(const Cycle& cycle, const st
   return fig;
 }
 
-}  // namespace gait
+}  // namespace gait::figure

@@ -114,7 +114,14 @@ void draw_phase_boundaries(Canvas* cv, const FramePlot& plot, const Cycle& c, Si
   }
 }
 
-int draw_phase_strip(Canvas* cv, const Cycle& c, Side s, const PhaseStripLayout& st) {
+PhaseStripLayout draw_phase_strip(Canvas* cv, const Cycle& c, Side s, const FrameAxis& ax,
+                                  int top, int height) {
+  PhaseStripLayout st;
+  st.left = ax.left;
+  st.top = top;
+  st.frame_px = ax.frame_px;
+  st.height = height;
+  st.frames = c.frame_count;
   for (int i = 0; i < st.frames; ++i) {
     const int x0 = st.left + i * st.frame_px;
     cv->fill(x0, st.top, x0 + st.frame_px, st.top + st.height,
@@ -137,7 +144,7 @@ int draw_phase_strip(Canvas* cv, const Cycle& c, Side s, const PhaseStripLayout&
     const std::string t = std::to_string(i);
     cv->text(x - Canvas::text_width(t) / 2, ty + 7, t, kText);
   }
-  return ty + 7 + kTextHeight;
+  return st;
 }
 
 int draw_legend(Canvas* cv, int x, int y, const std::vector<LegendItem>& items) {
@@ -231,6 +238,39 @@ const char* discard_reason_text(DiscardReason r) {
     case DiscardReason::kCollision: return "collision (legs touch)";
   }
   return "unknown";
+}
+
+void draw_heading(Canvas* cv, const std::string& title, const std::string& subtitle) {
+  cv->text(kMargin, kMargin, title, kBlack);
+  cv->text(kMargin, kMargin + kLine, subtitle, kText);
+}
+
+void draw_foot_title(Canvas* cv, int y, Side side) {
+  cv->text(kMargin, y, std::string(side == Side::kRight ? "Right" : "Left") + " foot", kBlack);
+}
+
+std::vector<LegendItem> phase_legend() {
+  std::vector<LegendItem> legend;
+  for (int p = 0; p < kFootPhaseCount; ++p)
+    legend.push_back({foot_phase_name(static_cast<FootPhase>(p)), kPhaseColor[p], 0});
+  return legend;
+}
+
+FramePlot frame_plot(const FrameAxis& ax, int top, int height) {
+  FramePlot plot;
+  plot.left = ax.left;
+  plot.width = ax.width;
+  plot.frame_px = ax.frame_px;
+  plot.top = top;
+  plot.height = height;
+  return plot;
+}
+
+void draw_frame_axes(Canvas* cv, FramePlot* plot, float lo, float hi,
+                     const std::string& unit_title, const Cycle& c, Side s) {
+  plot->set_range(lo, hi);
+  plot->draw_axes(cv, unit_title);
+  draw_phase_boundaries(cv, *plot, c, s);
 }
 
 }  // namespace gait::figure

@@ -1,19 +1,22 @@
-// Internal (not installed): what the concept figures of figures.h share —
-// the palette, the layout constants, number formatting, the frame plots and
-// phase strips drawn under them, the legend, and the root path of constant
-// deformation parameters.
+// Internal (not installed): the concept figures of figures.h and what they
+// share — the palette, the layout constants, number formatting, the frame
+// plots and phase strips drawn under them, the legend, and the root path of
+// constant deformation parameters.
 //
-// One figure per file, each a render function of figures.h:
-//   figure_phases.cpp        render_phase_figure
-//   figure_deformations.cpp  render_deformation_figure
-//   figure_foot_repair.cpp   render_foot_repair_figure
-// figures.cpp renders them all and writes the PNG files. A new figure is a
-// render function (and its result struct) in gait/offline/figures.h, its own
-// figure_<name>.cpp drawn with these helpers, and its place in
-// render_figures() and Figures::images() (figures.cpp).
+// One figure per file, each drawn by its render function here:
+//   figure_phases.cpp        render_phases       phases.png
+//   figure_deformations.cpp  render_deformations deformations.png
+//   figure_foot_repair.cpp   render_foot_repair  foot_repair.png
+// figures.cpp holds the public functions of figures.h: one per figure, the
+// set of them, and the PNG files. A new figure is its result struct and
+// public render function in gait/offline/figures.h, its own
+// figure_<name>.cpp drawn with these helpers, its render function below, and
+// its place in figures.cpp (the public function, render_figures(),
+// Figures::images()).
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -100,9 +103,10 @@ FrameAxis frame_axis(int n);
 // Phase boundaries of one foot as dotted verticals through a plot.
 void draw_phase_boundaries(raster::Canvas* cv, const FramePlot& plot, const Cycle& c, Side s);
 
-// The coloured strip of one foot's phases and the frame ticks under it.
-// Returns the y below the tick labels.
-int draw_phase_strip(raster::Canvas* cv, const Cycle& c, Side s, const PhaseStripLayout& st);
+// The coloured strip of one foot's phases over the frame axis, `height` rows
+// from `top`, and the frame ticks under it. Returns where it is.
+PhaseStripLayout draw_phase_strip(raster::Canvas* cv, const Cycle& c, Side s, const FrameAxis& ax,
+                                  int top, int height);
 
 // Swatches and line keys in one row from (x, y). Returns the row's right edge.
 struct LegendItem {
@@ -137,5 +141,29 @@ std::string panel_name(const DeformParams& p);
 
 // Why a sample was discarded, or "valid".
 const char* discard_reason_text(DiscardReason r);
+
+// ---- layout of a figure -----------------------------------------------------
+
+// The title (black) and the subtitle under it, at the top left.
+void draw_heading(raster::Canvas* cv, const std::string& title, const std::string& subtitle);
+// "Right foot" / "Left foot" at (kMargin, y).
+void draw_foot_title(raster::Canvas* cv, int y, Side side);
+// The swatches of the four phases, for a legend.
+std::vector<LegendItem> phase_legend();
+// A plot over the frame axis, `height` rows from `top` (range not yet set).
+FramePlot frame_plot(const FrameAxis& ax, int top, int height);
+// Sets the plot's range to [lo, hi] in whole ticks and draws its axes with
+// `unit_title` and the phase boundaries of foot s.
+void draw_frame_axes(raster::Canvas* cv, FramePlot* plot, float lo, float hi,
+                     const std::string& unit_title, const Cycle& c, Side s);
+
+// ---- the figures (their public functions are in figures.h) ----------------
+
+Result<PhaseFigure> render_phases(const Cycle& cycle, const std::string& label);
+Result<DeformationFigure> render_deformations(const Cycle& cycle, const std::string& label,
+                                              std::span<const DeformParams> panels);
+Result<FootRepairFigure> render_foot_repair(const Cycle& cycle, const std::string& label,
+                                            const DeformParams& params,
+                                            const QualitySettings& settings);
 
 }  // namespace gait::figure

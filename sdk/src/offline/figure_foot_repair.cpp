@@ -8,39 +8,14 @@
 #include "figure_drawing.h"
 #include "gait/offline/figures.h"
 
-namespace gait {
+namespace gait::figure {
 
-using figure::check_params;
-using figure::cycle_title;
-using figure::discard_reason_text;
-using figure::draw_legend;
-using figure::draw_phase_boundaries;
-using figure::draw_phase_strip;
-using figure::finish;
-using figure::fmt;
-using figure::frame_axis;
-using figure::FrameAxis;
-using figure::FramePlot;
-using figure::ground;
-using figure::kAnkle;
-using figure::kBlack;
-using figure::kFk;
-using figure::kFootOrder;
-using figure::kLine;
-using figure::kMargin;
-using figure::kPhaseColor;
-using figure::kText;
-using figure::legend_width;
-using figure::LegendItem;
-using figure::panel_name;
-using figure::path_states;
-using figure::prepare;
 using raster::Canvas;
 using raster::kTextHeight;
 
-Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std::string& label,
-                                                   const DeformParams& params,
-                                                   const QualitySettings& settings) {
+Result<FootRepairFigure> render_foot_repair(const Cycle& cycle, const std::string& label,
+                                            const DeformParams& params,
+                                            const QualitySettings& settings) {
   GAIT_RETURN_IF_ERROR(check_params(params));
   Result<std::shared_ptr<const MotionAsset>> prepared = prepare(cycle, settings);
   if (!prepared.ok()) return prepared.status();
@@ -94,9 +69,7 @@ Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std
       fmt("%.1f", 1000.0 * fig.sample.planted_drift) + " mm, " +
       (fig.sample.valid() ? "quality " + fmt("%.2f", fig.sample.quality)
                           : std::string("discarded: ") + discard_reason_text(fig.sample.reason));
-  std::vector<LegendItem> legend;
-  for (int p = 0; p < kFootPhaseCount; ++p)
-    legend.push_back({foot_phase_name(static_cast<FootPhase>(p)), kPhaseColor[p], 0});
+  std::vector<LegendItem> legend = phase_legend();
   legend.push_back({"FK (deformed animation)", kFk, 2});
   legend.push_back({"repaired", kAnkle, 1});
   const std::string xtitle = "frame of the deformed cycle";
@@ -111,23 +84,15 @@ Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std
                               kMargin * 2 + legend_width(legend)});
   const int height = block_top + kSideCount * block_h + kLine + kMargin;
   Canvas cv(width, height);
-  cv.text(kMargin, kMargin, title, kBlack);
-  cv.text(kMargin, kMargin + kLine, subtitle, kText);
+  draw_heading(&cv, title, subtitle);
   draw_legend(&cv, kMargin, legend_y, legend);
 
   int y = block_top;
   for (Side side : kFootOrder) {
     const int s = static_cast<int>(side);
-    cv.text(kMargin, y, std::string(side == Side::kRight ? "Right" : "Left") + " foot", kBlack);
-    FramePlot hp;
-    hp.left = ax.left;
-    hp.width = ax.width;
-    hp.frame_px = ax.frame_px;
-    hp.top = y + 2 * kLine;
-    hp.height = plot_h;
-    hp.set_range(h_lo, h_hi);
-    hp.draw_axes(&cv, "ankle height (cm)");
-    draw_phase_boundaries(&cv, hp, c, side);
+    draw_foot_title(&cv, y, side);
+    FramePlot hp = frame_plot(ax, y + 2 * kLine, plot_h);
+    draw_frame_axes(&cv, &hp, h_lo, h_hi, "ankle height (cm)", c, side);
     // FK on top: where the two agree its dashes still show.
     hp.draw_curve(&cv, rep_h[s], kAnkle, false);
     hp.draw_curve(&cv, fk_h[s], kFk, true);
@@ -135,21 +100,14 @@ Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std
     FramePlot vp = hp;
     vp.top = hp.top + plot_h + 10 + kLine;
     // The planted feet are the story: the swing (m/s) runs off the top.
-    vp.set_range(0.0f, std::min(v_hi, kSpeedAxisMax));
-    vp.draw_axes(&cv, v_hi > kSpeedAxisMax
-                          ? "ankle ground speed (m/s; the swing runs off the top)"
-                          : "ankle ground speed (m/s)");
-    draw_phase_boundaries(&cv, vp, c, side);
+    draw_frame_axes(&cv, &vp, 0.0f, std::min(v_hi, kSpeedAxisMax),
+                    v_hi > kSpeedAxisMax ? "ankle ground speed (m/s; the swing runs off the top)"
+                                         : "ankle ground speed (m/s)",
+                    c, side);
     vp.draw_curve(&cv, rep_v[s], kAnkle, false);
     vp.draw_curve(&cv, fk_v[s], kFk, true);
 
-    PhaseStripLayout& st = fig.strips[s];
-    st.left = ax.left;
-    st.top = vp.top + plot_h + 6;
-    st.frame_px = ax.frame_px;
-    st.height = strip_h;
-    st.frames = n;
-    draw_phase_strip(&cv, c, side, st);
+    fig.strips[s] = draw_phase_strip(&cv, c, side, ax, vp.top + plot_h + 6, strip_h);
     y += block_h;
   }
   cv.text(ax.left, y, xtitle, kText);
@@ -157,4 +115,4 @@ Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std
   return fig;
 }
 
-}  // namespace gait
+}  // namespace gait::figure

@@ -8,29 +8,8 @@
 #include "figure_drawing.h"
 #include "gait/offline/figures.h"
 
-namespace gait {
+namespace gait::figure {
 
-using figure::cycle_title;
-using figure::draw_legend;
-using figure::draw_phase_boundaries;
-using figure::draw_phase_strip;
-using figure::finish;
-using figure::fmt;
-using figure::frame_axis;
-using figure::FrameAxis;
-using figure::FramePlot;
-using figure::kAnkle;
-using figure::kBlack;
-using figure::kFootOrder;
-using figure::kLine;
-using figure::kMargin;
-using figure::kPhaseColor;
-using figure::kText;
-using figure::kToe;
-using figure::legend_width;
-using figure::LegendItem;
-using figure::prepare;
-using figure::tip_joint;
 using raster::Canvas;
 using raster::kTextHeight;
 
@@ -52,7 +31,7 @@ float double_support_fraction(const Cycle& c) {
 
 }  // namespace
 
-Result<PhaseFigure> render_phase_figure(const Cycle& cycle, const std::string& label) {
+Result<PhaseFigure> render_phases(const Cycle& cycle, const std::string& label) {
   Result<std::shared_ptr<const MotionAsset>> prepared = prepare(cycle, {});
   if (!prepared.ok()) return prepared.status();
   const MotionAsset& a = **prepared;
@@ -81,9 +60,7 @@ Result<PhaseFigure> render_phase_figure(const Cycle& cycle, const std::string& l
       "stance: right " + fmt("%.0f", 100.0 * stance_fraction(c, Side::kRight)) + " %, left " +
       fmt("%.0f", 100.0 * stance_fraction(c, Side::kLeft)) + " %; double support " +
       fmt("%.0f", 100.0 * double_support_fraction(c)) + " %";
-  std::vector<LegendItem> legend;
-  for (int p = 0; p < kFootPhaseCount; ++p)
-    legend.push_back({foot_phase_name(static_cast<FootPhase>(p)), kPhaseColor[p], 0});
+  std::vector<LegendItem> legend = phase_legend();
   legend.push_back({"ankle", kAnkle, 1});
   if (has_toe) legend.push_back({tip_name, kToe, 1});
   const std::string xtitle = "frame (frame i is at cycle fraction i/" + std::to_string(n) +
@@ -99,34 +76,20 @@ Result<PhaseFigure> render_phase_figure(const Cycle& cycle, const std::string& l
                               ax.left + Canvas::text_width(xtitle) + kMargin});
   const int height = block_top + kSideCount * block_h + kLine + kMargin;
   Canvas cv(width, height);
-  cv.text(kMargin, kMargin, title, kBlack);
-  cv.text(kMargin, kMargin + kLine, subtitle, kText);
+  draw_heading(&cv, title, subtitle);
   draw_legend(&cv, kMargin, legend_y, legend);
 
   PhaseFigure fig;
   int y = block_top;
   for (Side side : kFootOrder) {
     const int s = static_cast<int>(side);
-    cv.text(kMargin, y, std::string(side == Side::kRight ? "Right" : "Left") + " foot", kBlack);
-    FramePlot plot;
-    plot.left = ax.left;
-    plot.width = ax.width;
-    plot.frame_px = ax.frame_px;
-    plot.top = y + 2 * kLine;
-    plot.height = plot_h;
-    plot.set_range(lo, hi);
-    plot.draw_axes(&cv, "height above the ground (cm, root space)");
-    draw_phase_boundaries(&cv, plot, c, side);
+    draw_foot_title(&cv, y, side);
+    FramePlot plot = frame_plot(ax, y + 2 * kLine, plot_h);
+    draw_frame_axes(&cv, &plot, lo, hi, "height above the ground (cm, root space)", c, side);
     if (has_toe) plot.draw_curve(&cv, toe[s], kToe, false);
     plot.draw_curve(&cv, ankle[s], kAnkle, false);
 
-    PhaseStripLayout& st = fig.strips[s];
-    st.left = ax.left;
-    st.top = plot.top + plot_h + 6;
-    st.frame_px = ax.frame_px;
-    st.height = strip_h;
-    st.frames = n;
-    draw_phase_strip(&cv, c, side, st);
+    fig.strips[s] = draw_phase_strip(&cv, c, side, ax, plot.top + plot_h + 6, strip_h);
     y += block_h;
   }
   cv.text(ax.left, y, xtitle, kText);
@@ -134,4 +97,4 @@ Result<PhaseFigure> render_phase_figure(const Cycle& cycle, const std::string& l
   return fig;
 }
 
-}  // namespace gait
+}  // namespace gait::figure

@@ -1,6 +1,6 @@
-// The concept figures of figures.h as a set: the colours they share with
-// their readers, all of them at once, and their PNG files. Each figure is
-// drawn in its own file (figure_drawing.h lists them).
+// The public functions of figures.h: the colours the figures share with
+// their readers, each figure (drawn in its own file, figure_drawing.h lists
+// them), all of them at once, and their PNG files.
 #include "gait/offline/figures.h"
 
 #include <filesystem>
@@ -31,6 +31,21 @@ FigureColor figure_foot_color(Side side) {
   return to_figure(figure::kFootColor[static_cast<int>(side)]);
 }
 FigureColor figure_path_end_color() { return to_figure(figure::kPathEnd); }
+
+Result<PhaseFigure> render_phase_figure(const Cycle& cycle, const std::string& label) {
+  return figure::render_phases(cycle, label);
+}
+
+Result<DeformationFigure> render_deformation_figure(const Cycle& cycle, const std::string& label,
+                                                    std::span<const DeformParams> panels) {
+  return figure::render_deformations(cycle, label, panels);
+}
+
+Result<FootRepairFigure> render_foot_repair_figure(const Cycle& cycle, const std::string& label,
+                                                   const DeformParams& params,
+                                                   const QualitySettings& settings) {
+  return figure::render_foot_repair(cycle, label, params, settings);
+}
 
 std::vector<const FigureImage*> Figures::images() const {
   std::vector<const FigureImage*> out = {&phases.image, &deformations.image};
