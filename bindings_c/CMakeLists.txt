@@ -1,4 +1,4 @@
-# The C API (issue 5): include/gait.h over the C++ SDK, built two ways:
+# The C API: include/gait.h over the C++ SDK, built two ways:
 #   gait_c_shared  libgait_c.so  exports only the gait_* functions (version
 #                  script + --exclude-libs: the static SDK libraries inside it
 #                  stay hidden);
@@ -74,23 +74,36 @@ if(GAIT_BUILD_TESTS)
   set(GAIT_C_TEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/test_tmp)
   file(MAKE_DIRECTORY ${GAIT_C_TEST_TMP})
 
-  # The whole flow and every error path, against the shared library.
-  add_executable(gait_c_api_tests tests/c_api_test.c tests/c_test_support.c)
-  gait_c_strict(gait_c_api_tests)
-  target_link_libraries(gait_c_api_tests PRIVATE gait_c_shared m)
-  target_compile_definitions(gait_c_api_tests PRIVATE
-    GAIT_C_TEST_TMP="${GAIT_C_TEST_TMP}"
-    GAIT_C_TEST_DATA="${GAIT_C_TEST_DATA}"
-    GAIT_C_FROZEN_ASSET="${PROJECT_SOURCE_DIR}/tests/data/asset_v1_small.gait"
-    GAIT_C_EXPECT_MAJOR=${PROJECT_VERSION_MAJOR}
-    GAIT_C_EXPECT_MINOR=${PROJECT_VERSION_MINOR}
-    GAIT_C_EXPECT_PATCH=${PROJECT_VERSION_PATCH})
-  add_test(NAME c_api.suite COMMAND gait_c_api_tests)
+  # A C test program against the shared library, with the shared harness
+  # (tests/c_test_support.c), the test data path and a scratch folder of its
+  # own under test_tmp/ (the programs run in parallel).
+  function(gait_c_test_program target source)
+    add_executable(${target} ${source} tests/c_test_support.c)
+    gait_c_strict(${target})
+    target_link_libraries(${target} PRIVATE gait_c_shared m)
+    file(MAKE_DIRECTORY ${GAIT_C_TEST_TMP}/${target})
+    target_compile_definitions(${target} PRIVATE
+      GAIT_C_TEST_TMP="${GAIT_C_TEST_TMP}/${target}"
+      GAIT_C_TEST_DATA="${GAIT_C_TEST_DATA}"
+      GAIT_C_FROZEN_ASSET="${PROJECT_SOURCE_DIR}/tests/data/asset_v1_small.gait"
+      GAIT_C_EXPECT_MAJOR=${PROJECT_VERSION_MAJOR}
+      GAIT_C_EXPECT_MINOR=${PROJECT_VERSION_MINOR}
+      GAIT_C_EXPECT_PATCH=${PROJECT_VERSION_PATCH})
+  endfunction()
+
+  # The whole flow and every error path, one program per area, each on the
+  # built-in walker baked once: c_api.suite.asset, .envelope, .controller,
+  # .path_follower, .errors.
+  set(GAIT_C_SUITE_TESTS "")
+  foreach(area asset envelope controller path_follower errors)
+    gait_c_test_program(gait_c_api_${area}_tests tests/c_api_${area}_test.c)
+    add_test(NAME c_api.suite.${area} COMMAND gait_c_api_${area}_tests)
+    list(APPEND GAIT_C_SUITE_TESTS c_api.suite.${area})
+  endforeach()
 
   # One asset, controllers ticked on several threads at once (pthreads).
-  add_executable(gait_c_api_threads_test tests/c_api_threads_test.c tests/c_test_support.c)
-  gait_c_strict(gait_c_api_threads_test)
-  target_link_libraries(gait_c_api_threads_test PRIVATE gait_c_shared Threads::Threads m)
+  gait_c_test_program(gait_c_api_threads_test tests/c_api_threads_test.c)
+  target_link_libraries(gait_c_api_threads_test PRIVATE Threads::Threads)
   add_test(NAME c_api.threads COMMAND gait_c_api_threads_test)
 
   # gait.h compiles as C++ (C++11, pedantic) too.
@@ -151,7 +164,7 @@ if(GAIT_BUILD_TESTS)
             -DOUT=${GAIT_C_TEST_TMP}/doc_example_cmdline
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_static_link.cmake)
 
-  set_tests_properties(c_api.suite c_api.threads c_api.cxx_header c_api.exports
+  set_tests_properties(${GAIT_C_SUITE_TESTS} c_api.threads c_api.cxx_header c_api.exports
                        c_api.doc_example c_api.doc_matches_example c_api.static_link_line
                        PROPERTIES LABELS c_api TIMEOUT 120)
   if(GAIT_C_PYTHON3)

@@ -24,8 +24,6 @@
 #define THREADS 4
 #define PER_THREAD (CONTROLLERS / THREADS)
 #define TICKS 600
-#define MAX_JOINTS 128
-#define DT (1.0f / 60.0f)
 
 typedef struct outputs {
   gait_controller_state state;
@@ -65,7 +63,7 @@ static int record(const gait_controller* c, outputs* out) {
 }
 
 /* Controller i starts at its own place and heading. */
-static gait_controller* make_controller(int i) {
+static gait_controller* make_placed_controller(int i) {
   gait_controller_desc d;
   gait_controller* c = NULL;
   memset(&d, 0, sizeof d);
@@ -118,7 +116,7 @@ static void* run_worker(void* arg) {
     }
     /* Controllers of the shared asset come and go on every thread. */
     if (k % 20 == w->index) {
-      gait_controller* extra = make_controller(k);
+      gait_controller* extra = make_placed_controller(k);
       gait_tick_input in = command(w->index, k);
       if (!extra || gait_controller_tick(extra, &in, NULL) != GAIT_RESULT_OK) ++w->errors;
       gait_controller_destroy(extra);
@@ -151,7 +149,7 @@ int main(void) {
 
   /* Reference: one thread, one controller after another. */
   for (i = 0; i < CONTROLLERS; ++i) {
-    sequential[i] = make_controller(i);
+    sequential[i] = make_placed_controller(i);
     CHECK(sequential[i] != NULL);
     if (!sequential[i]) return test_summary("gait_c_api_threads_test");
     for (k = 0; k < TICKS; ++k) {
@@ -165,7 +163,7 @@ int main(void) {
   /* Concurrent: THREADS threads released together. */
   CHECK(pthread_barrier_init(&g_start, NULL, THREADS) == 0);
   for (i = 0; i < CONTROLLERS; ++i) {
-    parallel[i] = make_controller(i);
+    parallel[i] = make_placed_controller(i);
     CHECK(parallel[i] != NULL);
     if (!parallel[i]) return test_summary("gait_c_api_threads_test");
   }

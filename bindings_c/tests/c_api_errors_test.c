@@ -1,0 +1,280 @@
+/* The C API suite (C99), versions and errors: the version macros and call,
+ * every result's string, the message buffer (truncation, UTF-8, clearing),
+ * every bad bake desc and source file with its documented code, and NULL
+ * handles and bad struct sizes everywhere. */
+#include "gait.h" /* first: the header compiles on its own */
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "c_test_support.h"
+
+/* ---- version and results ------------------------------------------------- */
+
+static void test_version(void) {
+  char expect[32];
+  CHECK(GAIT_VERSION_MAJOR == GAIT_C_EXPECT_MAJOR);
+  CHECK(GAIT_VERSION_MINOR == GAIT_C_EXPECT_MINOR);
+  CHECK(GAIT_VERSION_PATCH == GAIT_C_EXPECT_PATCH);
+  CHECK(gait_get_version() == GAIT_VERSION);
+  CHECK(GAIT_VERSION == GAIT_MAKE_VERSION(GAIT_C_EXPECT_MAJOR, GAIT_C_EXPECT_MINOR, GAIT_C_EXPECT_PATCH));
+  snprintf(expect, sizeof expect, "%d.%d.%d", GAIT_C_EXPECT_MAJOR, GAIT_C_EXPECT_MINOR,
+           GAIT_C_EXPECT_PATCH);
+  CHECK(strcmp(GAIT_VERSION_STRING, expect) == 0);
+}
+
+static void test_result_strings(void) {
+  static const struct {
+    gait_result r;
+    const char* name;
+  } names[] = {{GAIT_RESULT_OK, "GAIT_RESULT_OK"},
+               {GAIT_RESULT_INVALID_ARGUMENT, "GAIT_RESULT_INVALID_ARGUMENT"},
+               {GAIT_RESULT_NOT_FOUND, "GAIT_RESULT_NOT_FOUND"},
+               {GAIT_RESULT_PARSE_ERROR, "GAIT_RESULT_PARSE_ERROR"},
+               {GAIT_RESULT_UNSUPPORTED, "GAIT_RESULT_UNSUPPORTED"},
+               {GAIT_RESULT_IO_ERROR, "GAIT_RESULT_IO_ERROR"},
+               {GAIT_RESULT_CORRUPT, "GAIT_RESULT_CORRUPT"},
+               {GAIT_RESULT_OUT_OF_RANGE, "GAIT_RESULT_OUT_OF_RANGE"},
+               {GAIT_RESULT_BUFFER_TOO_SMALL, "GAIT_RESULT_BUFFER_TOO_SMALL"},
+               {GAIT_RESULT_OUT_OF_MEMORY, "GAIT_RESULT_OUT_OF_MEMORY"},
+               {GAIT_RESULT_INTERNAL, "GAIT_RESULT_INTERNAL"}};
+  size_t i;
+  for (i = 0; i < sizeof names / sizeof names[0]; ++i) {
+    const char* s = gait_result_string(names[i].r);
+    CHECK(s != NULL);
+    /* "NAME: description" */
+    CHECK(strncmp(s, names[i].name, strlen(names[i].name)) == 0);
+    CHECK(s[strlen(names[i].name)] == ':');
+  }
+  CHECK(strcmp(gait_result_string((gait_result)12345), "unknown gait_result") == 0);
+}
+
+/* The message buffer: truncation, NUL, full length, UTF-8, clearing. */
+static void test_error_buffer(void) {
+  char small[8];
+  char path[256];
+  gait_error err;
+  gait_asset_load_desc d;
+  gait_asset* a = NULL;
+  size_t full;
+  memset(&d, 0, sizeof d);
+  /* "é" is two bytes (0xC3 0xA9). */
+  snprintf(path, sizeof path, "%s/no_such_\xC3\xA9_file.gait", GAIT_C_TEST_TMP);
+  d.path = path;
+
+  /* NULL message: only result and length. */
+  memset(&err, 0, sizeof err);
+  CHECK_RESULT(GAIT_RESULT_NOT_FOUND, gait_asset_load(&d, &a, &err));
+  CHECK(err.result == GAIT_RESULT_NOT_FOUND);
+  full = err.message_length;
+  CHECK(full > strlen(path));
+
+  /* Truncated to capacity - 1 bytes plus NUL. */
+  memset(small, 'x', sizeof small);
+  err.message = small;
+  err.message_capacity = sizeof small;
+  CHECK_RESULT(GAIT_RESULT_NOT_FOUND, gait_asset_load(&d, &a, &err));
+  CHECK(err.message_length == full);
+  CHECK(strlen(small) == sizeof small - 1);
+  CHECK(strncmp(small, "gait_as", 7) == 0);
+
+  /* A cut inside "é" backs off to before it. */
+  {
+    char whole[512], cut[512];
+    const char* e;
+    size_t at;
+    err.message = whole;
+    err.message_capacity = sizeof whole;
+    CHECK_RESULT(GAIT_RESULT_NOT_FOUND, gait_asset_load(&d, &a, &err));
+    e = strstr(whole, "\xC3\xA9");
+    CHECK(e != NULL);
+    if (e) {
+      at = (size_t)(e - whole); /* bytes before the character */
+      err.message = cut;
+      err.message_capacity = at + 2; /* room for its first byte only, then NUL */
+      CHECK_RESULT(GAIT_RESULT_NOT_FOUND, gait_asset_load(&d, &a, &err));
+      CHECK(strlen(cut) == at);
+      CHECK(strncmp(cut, whole, at) == 0);
+    }
+  }
+
+  /* Capacity 1: just the NUL. */
+  small[0] = 'x';
+  err.message = small;
+  err.message_capacity = 1;
+  CHECK_RESULT(GAIT_RESULT_NOT_FOUND, gait_asset_load(&d, &a, &err));
+  CHECK(small[0] == '\0');
+
+  /* Success clears it. */
+  err.message_capacity = sizeof small;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_get_info(g_walker, &g_info, &err));
+  CHECK(err.result == GAIT_RESULT_OK);
+  CHECK(err.message_length == 0);
+  CHECK(small[0] == '\0');
+  CHECK(a == NULL);
+}
+
+/* ---- bake errors ---------------------------------------------------------- */
+
+static void test_bake_errors(void) {
+  gait_asset_bake_desc d;
+  gait_asset* a = (gait_asset*)kSentinel;
+  char path[512];
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_bake(NULL, &a, NULL));
+  small_walker_bake_desc(&d);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_bake(&d, NULL, NULL));
+  CHECK(a == (gait_asset*)kSentinel);
+
+  small_walker_bake_desc(&d);
+  d.struct_size = sizeof d + 4;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "struct_size too big");
+  d.struct_size = 8;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "struct_size too small");
+
+  small_walker_bake_desc(&d);
+  d.allocator.alloc = counting_alloc; /* free missing */
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "allocator without free");
+
+  small_walker_bake_desc(&d);
+  d.box.turn.count = -1;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "negative axis count");
+  small_walker_bake_desc(&d);
+  d.box.stride.min = 3.0f; /* > max 2.5 */
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "axis min > max");
+  small_walker_bake_desc(&d);
+  d.box.facing.max = (float)NAN;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "NaN axis");
+  small_walker_bake_desc(&d);
+  d.box.cadence.min = 0.0f;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "cadence 0");
+  small_walker_bake_desc(&d);
+  d.box.refine_levels = 9;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "refine_levels 9");
+  small_walker_bake_desc(&d);
+  d.threads = -2;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "threads -2");
+  small_walker_bake_desc(&d);
+  d.bvh_scale = -1.0f;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "bvh_scale -1");
+  small_walker_bake_desc(&d);
+  d.bvh_up = (gait_up_axis)9;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "bvh_up 9");
+  small_walker_bake_desc(&d);
+  d.index.min_quality = 1.5f;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality 1.5");
+  d.index.min_quality = (float)NAN;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality NaN");
+  small_walker_bake_desc(&d);
+  d.index.neighbours = 65;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "neighbours 65");
+  small_walker_bake_desc(&d);
+  d.index.quality_weight = (float)INFINITY;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "quality_weight inf");
+  small_walker_bake_desc(&d);
+  d.index.stride_weight = (float)NAN;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "stride_weight NaN");
+
+  /* Files. */
+  small_walker_bake_desc(&d);
+  tmp_path(path, sizeof path, "missing.bvh");
+  d.source_path = path;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_NOT_FOUND, &d, "missing file");
+  tmp_path(path, sizeof path, "clip.txt");
+  CHECK(write_file(path, "walk\n", 5));
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_UNSUPPORTED, &d, "unknown extension");
+  tmp_path(path, sizeof path, "broken.bvh");
+  CHECK(write_file(path, "HIERARCHY\nROOT Hips\n{ garbage", 29));
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_PARSE_ERROR, &d, "malformed BVH");
+  tmp_path(path, sizeof path, "broken.glb");
+  CHECK(write_file(path, "glTF\x02\0\0\0garbage", 15));
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_PARSE_ERROR, &d, "malformed GLB");
+
+  /* Legs. */
+  small_walker_bake_desc(&d);
+  d.legs = "garbage";
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_PARSE_ERROR, &d, "malformed legs spec");
+  d.legs = "hips=NoSuchJoint";
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_NOT_FOUND, &d, "legs name a missing joint");
+
+  /* A box where nothing is walkable: no sample qualifies. */
+  small_walker_bake_desc(&d);
+  d.box.turn.count = 1;
+  d.box.turn.min = d.box.turn.max = 0.0f;
+  d.box.stride.min = 40.0f;
+  d.box.stride.max = 41.0f;
+  d.box.stride.count = 2;
+  d.box.facing.count = 1;
+  d.box.facing.min = d.box.facing.max = 0.0f;
+  d.box.cadence.count = 1;
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_NOT_FOUND, &d, "nothing valid");
+
+}
+
+/* ---- NULL handles ----------------------------------------------------------- */
+
+static void test_null_handles(void) {
+  gait_transform t[4];
+  gait_mat4 m[4];
+  int32_t n;
+  gait_controller_state s;
+  gait_tick_input in;
+  gait_follow_command cmd;
+  gait_vec2 p = {0.0f, 0.0f};
+  const gait_asset* a = NULL;
+  gait_asset_info info;
+  test_error e;
+  gait_controller* c = make_controller(g_walker);
+  gait_path_follower* f = make_follower();
+  memset(&in, 0, sizeof in);
+  memset(&s, 0, sizeof s);
+  memset(&info, 0, sizeof info);
+  test_error_init(&e);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_get_info(NULL, &info, &e.err));
+  CHECK(strstr(e.text, "asset is NULL") != NULL);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_get_info(g_walker, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_tick(NULL, &in, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_tick(c, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_local_pose(NULL, t, 4, &n, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_model_pose(NULL, m, 4, &n, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_root(NULL, t, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_root(c, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_state(NULL, &s, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_state(c, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_asset(NULL, &a, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_asset(c, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_reset(NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_teleport(NULL, p, 0.0f, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_set_path(NULL, p, &p, 1, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_set_target(NULL, p, p, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_update(NULL, c, &cmd, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_update(f, NULL, &cmd, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_update(f, c, NULL, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_step(NULL, c, DT, &cmd, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_step(f, NULL, DT, &cmd, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_path_follower_create(NULL, &f, NULL));
+  /* Output structs with a wrong struct_size. */
+  info.struct_size = 3;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_get_info(g_walker, &info, NULL));
+  s.struct_size = 1;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_state(c, &s, NULL));
+  /* The asset the controller came from. */
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_asset(c, &a, NULL));
+  CHECK(a == g_walker);
+  gait_controller_destroy(c);
+  gait_path_follower_destroy(f);
+}
+
+int main(void) {
+  static const named_test tests[] = {
+      {"version", test_version},
+      {"result_strings", test_result_strings},
+      {"error_buffer", test_error_buffer},
+      {"bake_errors", test_bake_errors},
+      {"null_handles", test_null_handles},
+  };
+  return run_walker_suite("gait_c_api_errors_tests", tests, sizeof tests / sizeof tests[0]);
+}
