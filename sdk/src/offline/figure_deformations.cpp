@@ -41,6 +41,7 @@ struct PanelWorld {
   std::vector<Vec2> facing_dirs;
 };
 
+// An arrow from `from` to `to` (pixels) with a head of at most 8 pixels.
 void draw_arrow(Canvas* cv, Vec2 from, Vec2 to, float thickness, Rgb c) {
   cv->line(from.x, from.y, to.x, to.y, thickness, c);
   const Vec2 d = to - from;
