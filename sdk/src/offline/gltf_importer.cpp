@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "gait/core/fk.h"
+#include "gltf_files.h"
 
 namespace gait {
 namespace {
@@ -34,6 +35,7 @@ constexpr int64_t kMaxFrames = 100000;
 constexpr int64_t kMaxClipTransforms = int64_t{8} << 20;      // frames x joints
 constexpr int64_t kMaxAccessorComponents = int64_t{1} << 24;  // count x components
 constexpr size_t kMaxJoints = 65535;                          // JOINTS_0 is stored as u16
+constexpr size_t kMaxFoldedNodes = size_t{1} << 20;           // non-joint nodes above joints
 
 std::string idx(const char* array, int i) {
   return std::string(array) + "[" + std::to_string(i) + "]";
@@ -45,47 +47,6 @@ Status parse_error(const std::string& src, const std::string& what) {
 
 // ---------------------------------------------------------------------------
 // Loading through tinygltf with our own file-system and image callbacks.
-
-struct LoadContext {
-  bool allow_external = false;  // false for parse_gltf (bytes in memory)
-  std::vector<std::string> refused;
-};
-
-bool fs_file_exists(const std::string& path, void* user) {
-  auto* ctx = static_cast<LoadContext*>(user);
-  if (!ctx->allow_external) {
-    ctx->refused.push_back(path);
-    return false;
-  }
-  std::error_code ec;
-  return fs::is_regular_file(path, ec);
-}
-
-// No shell-style expansion (the default uses wordexp): paths are taken as is.
-std::string fs_expand_path(const std::string& path, void*) { return path; }
-
-bool fs_read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                        void* user) {
-  auto* ctx = static_cast<LoadContext*>(user);
-  if (!ctx->allow_external) {
-    ctx->refused.push_back(path);
-    if (err) *err += "external URI '" + path + "' refused\n";
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (err) *err += "cannot open '" + path + "'\n";
-    return false;
-  }
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return true;
-}
-
-bool fs_write_whole_file(std::string* err, const std::string&, const std::vector<unsigned char>&,
-                         void*) {
-  if (err) *err += "the importer does not write files\n";
-  return false;
-}
 
 // Keeps images encoded. Images in a bufferView are read later by
 // image_bytes() with bounds checks (tinygltf hands the callback a pointer
@@ -106,20 +67,26 @@ std::string trim(std::string s) {
 }
 
 Result<tinygltf::Model> load_model(std::span<const uint8_t> bytes, const std::string& src,
-                                   const std::string& base_dir, bool allow_external) {
+                                   const std::string& base_dir, bool allow_external,
+                                   const std::function<void(const std::string&)>& on_open = {}) {
   if (bytes.empty()) return parse_error(src, "empty file; expected glTF 2.0");
   if (bytes.size() > std::numeric_limits<uint32_t>::max())
     return Status{StatusCode::kUnsupported, src + ": files of 4 GiB or more are not supported"};
-  LoadContext ctx;
-  ctx.allow_external = allow_external;
+  const bool is_glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  // Our own checks first (gltf_files.h): the GLB's lengths, negative
+  // unsigned fields, and every external uri against the glTF's folder.
+  std::string_view json(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (is_glb) GAIT_RETURN_IF_ERROR(gltf_files::check_glb_layout(bytes, src, &json));
+  std::vector<gltf_files::UriField> uris;
+  GAIT_RETURN_IF_ERROR(gltf_files::scan_json(json, src, &uris));
+  gltf_files::ExternalFiles files(base_dir, allow_external, uris, on_open);
+  GAIT_RETURN_IF_ERROR(files.check_uris(src));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_encoded_image, nullptr);
-  loader.SetFsCallbacks(
-      {&fs_file_exists, &fs_expand_path, &fs_read_whole_file, &fs_write_whole_file, &ctx});
+  loader.SetFsCallbacks(files.callbacks());
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
-  const bool is_glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   try {
     const auto size = static_cast<unsigned int>(bytes.size());
     if (is_glb) {
@@ -135,11 +102,7 @@ Result<tinygltf::Model> load_model(std::span<const uint8_t> bytes, const std::st
     ok = false;
     err += "unknown exception in tinygltf";
   }
-  if (!ctx.refused.empty())
-    return Status{StatusCode::kUnsupported,
-                  src + ": refers to the external file '" + ctx.refused.front() +
-                      "'; in-memory glTF must embed its buffers and images "
-                      "(GLB chunk or data: URIs); use import_gltf with a path"};
+  GAIT_RETURN_IF_ERROR(files.first_error(src, !ok));
   if (!ok)
     return parse_error(src, std::string("not a valid glTF 2.0 ") + (is_glb ? "binary" : "JSON") +
                                 " document: " + trim(err.empty() ? warn : err));
@@ -959,6 +922,72 @@ Result<std::optional<SkinnedMesh>> read_mesh(const tinygltf::Model& model, int s
 }
 
 // ---------------------------------------------------------------------------
+// Node hierarchy.
+
+// The parent of each node (-1 for none), checked for range, sharing and
+// cycles in time linear in the number of nodes and children.
+Result<std::vector<int>> node_parents(const tinygltf::Model& model, const std::string& src) {
+  const int node_count = static_cast<int>(model.nodes.size());
+  std::vector<int> parent(node_count, -1);
+  for (int i = 0; i < node_count; ++i) {
+    const auto& children = model.nodes[i].children;
+    for (size_t k = 0; k < children.size(); ++k) {
+      const int c = children[k];
+      const std::string field = idx("nodes", i) + ".children[" + std::to_string(k) + "]";
+      if (c < 0 || c >= node_count)
+        return parse_error(src, field + ": index " + std::to_string(c) + " out of range (" +
+                                    std::to_string(node_count) + " nodes)");
+      if (c == i) return parse_error(src, field + ": a node cannot be its own child");
+      if (parent[c] != -1)
+        return parse_error(src, field + ": " + idx("nodes", c) + " already has the parent " +
+                                    idx("nodes", parent[c]));
+      parent[c] = i;
+    }
+  }
+  // Each node has at most one parent, so the hierarchy is a set of chains
+  // upward; walk each once, marking nodes as in progress (1) or done (2).
+  std::vector<uint8_t> state(node_count, 0);
+  std::vector<int> walk;
+  for (int i = 0; i < node_count; ++i) {
+    walk.clear();
+    int n = i;
+    while (n != -1 && state[n] == 0) {
+      state[n] = 1;
+      walk.push_back(n);
+      n = parent[n];
+    }
+    if (n != -1 && state[n] == 1)
+      return parse_error(src, idx("nodes", n) + ": the node hierarchy has a cycle");
+    for (int w : walk) state[w] = 2;
+  }
+  return parent;
+}
+
+// For each node, its nearest proper ancestor that is a joint (-1 if none), in
+// linear time (memoized up the chains).
+std::vector<int> nearest_joint_above(const std::vector<int>& parent,
+                                     const std::vector<int>& skin_of_node) {
+  const int n = static_cast<int>(parent.size());
+  constexpr int kUnknown = -2;
+  std::vector<int> above(n, kUnknown);
+  std::vector<int> walk;
+  for (int i = 0; i < n; ++i) {
+    walk.clear();
+    int x = i;
+    while (x != -1 && above[x] == kUnknown) {
+      walk.push_back(x);
+      x = parent[x];
+    }
+    // x is -1 or a node whose answer is known; fill the walk top-down.
+    for (auto it = walk.rbegin(); it != walk.rend(); ++it) {
+      const int p = parent[*it];
+      above[*it] = p == -1 ? -1 : (skin_of_node[p] != -1 ? p : above[p]);
+    }
+  }
+  return above;
+}
+
+// ---------------------------------------------------------------------------
 
 Result<Character> build_character(const tinygltf::Model& model, const std::string& src,
                                   const GltfImportOptions& options) {
@@ -979,40 +1008,22 @@ Result<Character> build_character(const tinygltf::Model& model, const std::strin
   auto anim_index = choose_animation(model, options, src);
   if (!anim_index.ok()) return anim_index.status();
 
-  // Node hierarchy: parents, checked for range, sharing and cycles.
+  // The joint cap first: it bounds the work below.
+  if (options.skin_index >= 0 && model.skins[options.skin_index].joints.size() > kMaxJoints)
+    return Status{StatusCode::kUnsupported,
+                  src + ": " + idx("skins", options.skin_index) + " has " +
+                      std::to_string(model.skins[options.skin_index].joints.size()) +
+                      " joints, more than 65535"};
+  auto parents = node_parents(model, src);
+  if (!parents.ok()) return parents.status();
   const int node_count = static_cast<int>(model.nodes.size());
-  std::vector<int> node_parent(node_count, -1);
-  for (int i = 0; i < node_count; ++i) {
-    const auto& children = model.nodes[i].children;
-    for (size_t k = 0; k < children.size(); ++k) {
-      const int c = children[k];
-      const std::string field = idx("nodes", i) + ".children[" + std::to_string(k) + "]";
-      if (c < 0 || c >= node_count)
-        return parse_error(src, field + ": index " + std::to_string(c) + " out of range (" +
-                                    std::to_string(node_count) + " nodes)");
-      if (c == i) return parse_error(src, field + ": a node cannot be its own child");
-      if (node_parent[c] != -1)
-        return parse_error(src, field + ": " + idx("nodes", c) + " already has the parent " +
-                                    idx("nodes", node_parent[c]));
-      node_parent[c] = i;
-    }
-  }
-  for (int i = 0; i < node_count; ++i) {
-    int steps = 0;
-    for (int n = node_parent[i]; n != -1; n = node_parent[n])
-      if (++steps > node_count)
-        return parse_error(src, idx("nodes", i) + ": the node hierarchy has a cycle");
-  }
+  const std::vector<int>& node_parent = *parents;
 
   // Skin joints.
   const int skin_index = options.skin_index;
   const tinygltf::Skin& skin = model.skins[skin_index];
   const std::string skname = idx("skins", skin_index);
   if (skin.joints.empty()) return parse_error(src, skname + ".joints: empty");
-  if (skin.joints.size() > kMaxJoints)
-    return Status{StatusCode::kUnsupported, src + ": " + skname + " has " +
-                                                std::to_string(skin.joints.size()) +
-                                                " joints, more than 65535"};
   const int skin_joints = static_cast<int>(skin.joints.size());
   std::vector<int> skin_of_node(node_count, -1);
   for (int k = 0; k < skin_joints; ++k) {
@@ -1026,13 +1037,12 @@ Result<Character> build_character(const tinygltf::Model& model, const std::strin
     skin_of_node[n] = k;
   }
   // Parent of each skin joint = nearest ancestor node that is a joint.
+  const std::vector<int> joint_above = nearest_joint_above(node_parent, skin_of_node);
   std::vector<int> skin_parent(skin_joints, -1);
-  for (int k = 0; k < skin_joints; ++k)
-    for (int n = node_parent[skin.joints[k]]; n != -1; n = node_parent[n])
-      if (skin_of_node[n] != -1) {
-        skin_parent[k] = skin_of_node[n];
-        break;
-      }
+  for (int k = 0; k < skin_joints; ++k) {
+    const int n = joint_above[skin.joints[k]];
+    skin_parent[k] = n == -1 ? -1 : skin_of_node[n];
+  }
   // Topological order, keeping the skin's order where it allows (Kahn's
   // algorithm taking the lowest skin index first): deterministic.
   std::vector<std::vector<int>> skin_children(skin_joints);
@@ -1079,12 +1089,20 @@ Result<Character> build_character(const tinygltf::Model& model, const std::strin
   // top of the scene) down to the joint's own node.
   std::vector<std::vector<int>> chains(joint_count);
   std::vector<bool> relevant(node_count, false);
+  size_t folded = 0;
   for (int j = 0; j < joint_count; ++j) {
     const int node = skin.joints[skin_of_skeleton[j]];
     std::vector<int>& chain = chains[j];
     chain.push_back(node);
-    for (int n = node_parent[node]; n != -1 && skin_of_node[n] == -1; n = node_parent[n])
+    for (int n = node_parent[node]; n != -1 && skin_of_node[n] == -1; n = node_parent[n]) {
       chain.push_back(n);
+      // Every frame composes each chain: several root joints under one long
+      // chain of nodes would repeat it per joint.
+      if (++folded > kMaxFoldedNodes)
+        return Status{StatusCode::kUnsupported,
+                      src + ": the joints of " + skname + " sit under more than " +
+                          std::to_string(kMaxFoldedNodes) + " nodes that are not joints"};
+    }
     std::reverse(chain.begin(), chain.end());
     for (int n : chain) relevant[n] = true;
   }
@@ -1206,7 +1224,8 @@ Result<Character> build_character(const tinygltf::Model& model, const std::strin
 Result<Character> import_gltf(const std::string& path, const GltfImportOptions& options) {
   auto bytes = read_file(path);
   if (!bytes.ok()) return bytes.status();
-  auto model = load_model(*bytes, path, base_dir_of(path), /*allow_external=*/true);
+  auto model =
+      load_model(*bytes, path, base_dir_of(path), /*allow_external=*/true, options.on_open);
   if (!model.ok()) return model.status();
   return build_character(*model, path, options);
 }

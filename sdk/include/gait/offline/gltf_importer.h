@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct GltfImportOptions {
   float sample_fps = 30.0f;
   // Index into skins[]: its joints become the skeleton.
   int skin_index = 0;
+  // Called with the real path of each external buffer or image file just
+  // before it is opened (after the folder check below passed); optional.
+  // For audits and tests: the fuzz harness checks with it that nothing
+  // outside the glTF's folder is ever opened.
+  std::function<void(const std::string& real_path)> on_open;
 };
 
 // Imports a glTF 2.0 file.
@@ -37,9 +43,19 @@ struct GltfImportOptions {
 // (frame_count = floor(duration * fps + 1e-4) + 1); STEP, LINEAR (slerp) and
 // CUBICSPLINE. Mesh: the first mesh on a node that uses the skin, all its
 // triangle primitives merged, positions/normals in bind-pose model space.
+// External files: a buffer or image uri (other than a data: URI) is read
+// from the glTF's own folder or below, and from nowhere else (not from the
+// current directory either). A uri that is an absolute path, starts with a
+// drive letter, has a URI scheme ("file:"), has a '..' segment (after
+// percent-decoding), or whose real path (through symbolic links) lies
+// outside the folder is kUnsupported; the message names the field and the
+// uri, and says nothing about the file it points at. A missing buffer file
+// is kNotFound (a missing image is left out, as tinygltf does).
 // Errors: kNotFound (no file; clip name not found, message lists the names),
-// kParseError (not glTF, out-of-range index, bad accessor, non-finite value;
-// the message names the field), kUnsupported (no skin, no animation),
+// kParseError (not glTF, out-of-range index, bad accessor, non-finite value,
+// a negative byteOffset, byteLength, byteStride or count, a GLB whose
+// header or chunk lengths disagree with its size; the message names the
+// field or the length), kUnsupported (no skin, no animation),
 // kOutOfRange (clip_index/skin_index beyond the file; a clip of more than
 // 100000 frames or 8M joint transforms), kInvalidArgument (sample_fps not
 // positive), kUnsupported also for accessors of more than 2^24 numbers.
