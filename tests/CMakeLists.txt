@@ -19,6 +19,14 @@ if(GAIT_INTEGRATION_TESTS)
   gtest_discover_tests(gait_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 
+# Inputs that used to hang or take quadratic time: each test has a 120 s
+# timeout, far above what it takes (a second or two), so a hang fails it.
+file(GLOB GAIT_BOUNDS_TESTS CONFIGURE_DEPENDS bounds/*.cpp)
+add_executable(gait_bounds_tests ${GAIT_BOUNDS_TESTS})
+target_link_libraries(gait_bounds_tests PRIVATE gait_offline gait_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+add_dependencies(gait_bounds_tests gait_cli)
+gtest_discover_tests(gait_bounds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bounds TIMEOUT 120)
+
 add_subdirectory(install)
 add_subdirectory(gltf_validator)
 
