@@ -33,52 +33,6 @@ bool finite_transform(const Transform& t) {
 
 }  // namespace
 
-Result<PathSpec> parse_path_json(const std::string& text, const std::string& source_name) {
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded())
-    return Status{StatusCode::kParseError, source_name + ": not valid JSON"};
-  if (!j.is_object() || !j.contains("waypoints") || !j["waypoints"].is_array())
-    return Status{StatusCode::kParseError,
-                  source_name + ": expected an object with \"waypoints\": [[x, z], ...]"};
-  PathSpec p;
-  p.name = source_name;
-  const auto& w = j["waypoints"];
-  for (size_t i = 0; i < w.size(); ++i) {
-    if (!w[i].is_array() || w[i].size() != 2 || !w[i][0].is_number() || !w[i][1].is_number())
-      return Status{StatusCode::kParseError, source_name + ": waypoints[" + std::to_string(i) +
-                                                 "]: expected [x, z] (two numbers)"};
-    const Vec2 v(w[i][0].get<float>(), w[i][1].get<float>());
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || std::abs(v.x) > 1e6f || std::abs(v.y) > 1e6f)
-      return Status{StatusCode::kParseError,
-                    source_name + ": waypoints[" + std::to_string(i) + "]: not a finite position"};
-    p.waypoints.push_back(v);
-  }
-  if (p.waypoints.empty())
-    return Status{StatusCode::kParseError, source_name + ": \"waypoints\" is empty"};
-  if (j.contains("speed")) {
-    if (!j["speed"].is_number() || !(j["speed"].get<float>() > 0.0f) ||
-        !(j["speed"].get<float>() < 10.0f))
-      return Status{StatusCode::kParseError,
-                    source_name + ": \"speed\": expected a number of m/s in (0, 10)"};
-    p.speed = j["speed"].get<float>();
-  }
-  if (j.contains("facing") && !j["facing"].is_null()) {
-    if (!j["facing"].is_number() || !std::isfinite(j["facing"].get<float>()))
-      return Status{StatusCode::kParseError,
-                    source_name + ": \"facing\": expected null or an angle in radians"};
-    p.facing = j["facing"].get<float>();
-  }
-  return p;
-}
-
-Result<PathSpec> load_path_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Status{StatusCode::kNotFound, path + ": cannot open the path file"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_path_json(ss.str(), path);
-}
-
 Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, const PathSpec& spec,
                                      const FollowOptions& o) {
   if (!index) return Status{StatusCode::kInvalidArgument, "follow: the ParamIndex is null"};

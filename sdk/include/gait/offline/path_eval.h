@@ -29,8 +29,21 @@ struct PathSpec {
   std::vector<std::pair<float, Vec2>> retargets;
 };
 
-// Parses {"waypoints": [[x, z], ...], "speed": m/s, "facing": null | rad}.
+// The speeds a path file may ask for (m/s): at least the controller's
+// default stand speed (below it a character stands still and never
+// arrives), at most 10.
+inline constexpr float kMinPathSpeed = 0.05f;
+inline constexpr float kMaxPathSpeed = 10.0f;
+
+// Parses {"waypoints": [[x, z], ...], "speed": m/s, "facing": null | rad}:
+// at least one waypoint of two finite numbers (metres, within 1000 km),
+// speed in [kMinPathSpeed, kMaxPathSpeed] (default 1.2), facing null or a
+// finite angle. Any other key, or a key given twice, is refused. Errors are
+// kParseError "<source>:<line>:<column>: ..." (the column counts bytes),
+// pointing at the key or the waypoint that is wrong, or at the syntax error.
 Result<PathSpec> parse_path_json(const std::string& text, const std::string& source_name);
+// Reads the file and parses it: kNotFound for a missing file, kIoError for
+// one that is not a regular file or cannot be read.
 Result<PathSpec> load_path_json(const std::string& path);
 
 struct FollowOptions {
