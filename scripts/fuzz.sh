@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzz the loaders and the controller (issue #8), with libFuzzer + ASan + UBSan.
+# Fuzz the loaders and the controller with libFuzzer + ASan + UBSan.
 #
 #   scripts/fuzz.sh                 every harness for 1,000,000 runs (on demand)
 #   scripts/fuzz.sh --ci            every harness for a bounded run (CI), ~10 min in all
@@ -14,7 +14,9 @@
 #          --jobs J                    each harness's runs split over J worker
 #                                      processes (default 1; --runs only)
 #          --no-build                  use the build as it is
-# Harnesses: gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
+# Harnesses: gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_gltf_files (import_gltf
+#            from a folder: the file-access oracle) gait_fuzz_path_json (the
+#            path file of gait follow) gait_fuzz_asset gait_fuzz_controller
 #            (the C API) gait_fuzz_controller_cpp (the same inputs, C++ API)
 #
 # The build is $GAIT_FUZZ_BUILD_DIR (default build/fuzz: clang-14 with
@@ -36,19 +38,24 @@ ROOT=$(pwd)
 BUILD=${GAIT_FUZZ_BUILD_DIR:-$ROOT/build/fuzz}
 CC_BIN=${GAIT_FUZZ_CC:-clang-14}
 CXX_BIN=${GAIT_FUZZ_CXX:-clang++-14}
-ALL_HARNESSES=(gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_asset gait_fuzz_controller
-               gait_fuzz_controller_cpp)
-# Bounded CI runs per harness, chosen so that the four together take about
-# 10 minutes on a busy 2-core machine (see the report of issue #8).
-declare -A CI_RUNS=([gait_fuzz_bvh]=200000 [gait_fuzz_gltf]=60000 [gait_fuzz_asset]=100000
+ALL_HARNESSES=(gait_fuzz_bvh gait_fuzz_gltf gait_fuzz_gltf_files gait_fuzz_path_json
+               gait_fuzz_asset gait_fuzz_controller gait_fuzz_controller_cpp)
+# Bounded CI runs per harness, chosen so that together they take about 10
+# minutes on a busy 2-core machine (docs/performance.md gives the times).
+declare -A CI_RUNS=([gait_fuzz_bvh]=200000 [gait_fuzz_gltf]=60000 [gait_fuzz_gltf_files]=20000
+                    [gait_fuzz_path_json]=100000 [gait_fuzz_asset]=100000
                     [gait_fuzz_controller]=20000 [gait_fuzz_controller_cpp]=10000)
 # Input size limits (bytes): big enough for the largest generated seed of
 # each kind, small enough to keep executions fast. Larger seeds (the shared
 # files) are cut to this size by libFuzzer.
-declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=32768 [gait_fuzz_asset]=20000
+declare -A MAX_LEN=([gait_fuzz_bvh]=16384 [gait_fuzz_gltf]=32768 [gait_fuzz_gltf_files]=4096
+                    [gait_fuzz_path_json]=8192 [gait_fuzz_asset]=20000
                     [gait_fuzz_controller]=600 [gait_fuzz_controller_cpp]=600)
-declare -A DICT=([gait_fuzz_bvh]=tests/fuzz/bvh.dict [gait_fuzz_gltf]=tests/fuzz/gltf.dict)
-declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_asset]=asset
+declare -A DICT=([gait_fuzz_bvh]=tests/fuzz/bvh.dict [gait_fuzz_gltf]=tests/fuzz/gltf.dict
+                 [gait_fuzz_gltf_files]=tests/fuzz/gltf_files.dict
+                 [gait_fuzz_path_json]=tests/fuzz/path_json.dict)
+declare -A SEEDS=([gait_fuzz_bvh]=bvh [gait_fuzz_gltf]=gltf [gait_fuzz_gltf_files]=gltf_files
+                  [gait_fuzz_path_json]=path_json [gait_fuzz_asset]=asset
                   [gait_fuzz_controller]=controller [gait_fuzz_controller_cpp]=controller)
 
 mode=runs

@@ -1,4 +1,4 @@
-# Fuzz harnesses (issue #8), their seed corpora and the error catalogue.
+# Fuzz harnesses, their seed corpora and the catalogue of malformed inputs.
 #
 # With clang the harnesses are libFuzzer binaries (-fsanitize=fuzzer, plus
 # address,undefined unless GAIT_SANITIZE already adds them). For coverage to
@@ -8,7 +8,9 @@
 # built with a replay main (replay_main.cpp) that runs the seed corpus once.
 #
 # Targets:
-#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_asset, gait_fuzz_controller (C API),
+#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_gltf_files (import_gltf from a
+#   folder, with the file-access oracle), gait_fuzz_path_json (the path file
+#   of gait follow), gait_fuzz_asset, gait_fuzz_controller (C API),
 #   gait_fuzz_controller_cpp (the same inputs through the C++ Controller)
 #   gait_make_fuzz_seeds / gait_fuzz_seeds  writes seeds/ in this build dir
 #   gait_error_catalogue                    prints docs/errors.md
@@ -69,6 +71,9 @@ endfunction()
 
 gait_add_fuzzer(gait_fuzz_bvh bvh gait_offline fuzz_bvh.cpp)
 gait_add_fuzzer(gait_fuzz_gltf gltf gait_offline fuzz_gltf.cpp)
+# import_gltf() from a fixture folder: the file-access oracle.
+gait_add_fuzzer(gait_fuzz_gltf_files gltf_files gait_offline fuzz_gltf_files.cpp)
+gait_add_fuzzer(gait_fuzz_path_json path_json gait_offline fuzz_path_json.cpp)
 gait_add_fuzzer(gait_fuzz_asset asset gait_offline fuzz_asset.cpp)
 # The controller through the C API (bindings_c, the static library, which
 # holds the SDK objects too); the same inputs through the C++ API.

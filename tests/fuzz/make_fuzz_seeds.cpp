@@ -6,6 +6,10 @@
 //                      from the shared glTF characters (resampled coarsely,
 //                      no mesh), tiny hand-written documents, and the shared
 //                      files themselves
+//   <out>/gltf_files/  one-joint documents whose buffer or image uri points at
+//                      the files of gait_fuzz_gltf_files' fixture folder:
+//                      beside, below, through links, outside, encoded
+//   <out>/path_json/   path files of gait follow, good and broken
 //   <out>/asset/       the frozen tests/data/asset_v1_small.gait and small
 //                      bakes (18 samples, 8 fps) of the built-in walker and
 //                      of the shared CMU walk
@@ -205,6 +209,49 @@ void export_seed(const gait::Character& c, const fs::path& p, bool mesh) {
   if (!s.ok()) fail("export " + p.string() + ": " + s.to_string());
 }
 
+// One joint whose 32-byte clip is buffers[0].uri (and an image uri when
+// given): the fixture of gait_fuzz_gltf_files has clip.bin, sub/clip.bin,
+// in.bin (a link inside), out.bin (a link outside), up (a link to ..), fifo.
+std::string uri_gltf(const std::string& buffer_uri, const std::string& image_uri = "") {
+  std::string doc = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "root"}], "skins": [{"joints": [0]}],
+  "buffers": [{"byteLength": 32, "uri": ")" + buffer_uri + R"("}],
+  "bufferViews": [{"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "animations": [{"samplers": [{"input": 0, "output": 1}],
+                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "scale"}}]}])";
+  if (!image_uri.empty())
+    doc += R"(, "images": [{"uri": ")" + image_uri + R"("}], "textures": [{"source": 0}])";
+  return doc + "}";
+}
+
+void write_gltf_files_seeds(const fs::path& dir) {
+  const char* uris[] = {"clip.bin", "sub/clip.bin", "in.bin", "./clip.bin", "sub/../clip.bin",
+                        "out.bin", "up/secret.bin", "../secret.bin", "%2e%2e/secret.bin",
+                        "sub%2F..%2F..%2Fsecret.bin", "..\\\\secret.bin", "/etc/passwd",
+                        "C:/secret.bin", "file:///etc/passwd", "fifo", "sub", "missing.bin",
+                        "cl%69p.bin", "clip.bin%00.png"};
+  int i = 0;
+  for (const char* u : uris) {
+    write_text(dir / ("buffer_" + std::to_string(i) + ".gltf"), uri_gltf(u));
+    write_text(dir / ("image_" + std::to_string(i) + ".gltf"), uri_gltf("clip.bin", u));
+    ++i;
+  }
+}
+
+// Path files: the README's form, a strafe, many waypoints, and broken ones.
+void write_path_json_seeds(const fs::path& dir) {
+  write_text(dir / "corner.json", R"({"waypoints": [[0, 5], [5, 5]], "speed": 1.2, "facing": null})");
+  write_text(dir / "strafe.json", "{\n  \"waypoints\": [[3, 0]],\n  \"speed\": 0.3,\n  \"facing\": 0\n}\n");
+  std::string many = R"({"waypoints": [)";
+  for (int k = 0; k < 200; ++k) many += (k ? ", [" : "[") + std::to_string(k * 0.05) + ", 0]";
+  write_text(dir / "many.json", many + "]}");
+  write_text(dir / "unknown_key.json", R"({"waypoints": [[0, 1]], "sped": 1})");
+  write_text(dir / "slow.json", R"({"waypoints": [[0, 1]], "speed": 1e-30})");
+  write_text(dir / "broken.json", "{\"waypoints\": [[0, 1],\n  [2, \"x\"]],\n}");
+}
+
 // ------------------------------------------------------------ controller ----
 
 class Ops {
@@ -383,7 +430,8 @@ int main(int argc, char** argv) {
   const fs::path source = argv[2];
   fs::path data = argc > 3 ? fs::path(argv[3]) : fs::path();
   if (const char* env = std::getenv("GAIT_TEST_DATA"); env && *env) data = env;
-  for (const char* d : {"bvh", "gltf", "asset", "controller"}) fs::create_directories(out / d);
+  for (const char* d : {"bvh", "gltf", "gltf_files", "path_json", "asset", "controller"})
+    fs::create_directories(out / d);
 
   // BVH.
   write_text(out / "bvh" / "tiny.bvh", kTinyBvh);
@@ -391,6 +439,8 @@ int main(int argc, char** argv) {
   // glTF.
   write_text(out / "gltf" / "one_joint.gltf", kOneJointGltf);
   write_text(out / "gltf" / "two_joint.gltf", two_joint_gltf());
+  write_gltf_files_seeds(out / "gltf_files");
+  write_path_json_seeds(out / "path_json");
   {
     // The built-in walker at its shortest (8 frames), without a mesh and with
     // a one-triangle mesh (the real one is ~400 KB).
