@@ -1,12 +1,9 @@
 #include "gait/offline/asset_writer.h"
 
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <string>
-#include <system_error>
 
+#include "gait/offline/output_file.h"
 #include "gait/runtime/asset_file.h"
 
 namespace gait {
@@ -117,10 +114,6 @@ void write_payload(const MotionAsset& asset, ByteWriter& w) {
   }
 }
 
-Status io_error(const std::string& path, const std::string& what, int err) {
-  return {StatusCode::kIoError, path + ": " + what + ": " + std::strerror(err)};
-}
-
 }  // namespace
 
 std::vector<uint8_t> serialize_motion_asset(const MotionAsset& asset) {
@@ -139,43 +132,24 @@ std::vector<uint8_t> serialize_motion_asset(const MotionAsset& asset) {
   return bytes;
 }
 
-Status write_motion_asset(const MotionAsset& asset, const std::string& path) {
-  const std::vector<uint8_t> bytes = serialize_motion_asset(asset);
+Result<std::vector<uint8_t>> encode_motion_asset(const MotionAsset& asset,
+                                                 const std::string& name) {
+  std::vector<uint8_t> bytes = serialize_motion_asset(asset);
   // MotionAsset::create does not check everything the loader does (finite
   // locals and sample measures, name lengths); refuse to write a file that
   // would not load rather than find out at run time.
-  Result<std::shared_ptr<const MotionAsset>> check = read_motion_asset(bytes, path);
+  Result<std::shared_ptr<const MotionAsset>> check = read_motion_asset(bytes, name);
   if (!check.ok())
-    return {StatusCode::kInvalidArgument,
-            "cannot write " + path + ": the asset would not load back: " +
-                check.status().message()};
+    return Status{StatusCode::kInvalidArgument,
+                  "cannot write " + name + ": the asset would not load back: " +
+                      check.status().message()};
+  return bytes;
+}
 
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return io_error(tmp, "cannot open for writing", errno);
-  const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const int write_err = errno;
-  const bool flushed = std::fflush(f) == 0;
-  const int flush_err = errno;
-  const bool closed = std::fclose(f) == 0;
-  const int close_err = errno;
-  std::error_code ec;
-  if (written != bytes.size() || !flushed || !closed) {
-    std::filesystem::remove(tmp, ec);
-    if (written != bytes.size())
-      return io_error(tmp, "wrote " + std::to_string(written) + " of " +
-                               std::to_string(bytes.size()) + " bytes",
-                      write_err);
-    return io_error(tmp, flushed ? "close failed" : "flush failed",
-                    flushed ? close_err : flush_err);
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    return {StatusCode::kIoError, path + ": cannot replace it with " + tmp + ": " + ec.message()};
-  }
-  return Status::Ok();
+Status write_motion_asset(const MotionAsset& asset, const std::string& path) {
+  Result<std::vector<uint8_t>> bytes = encode_motion_asset(asset, path);
+  if (!bytes.ok()) return bytes.status();
+  return write_file_replacing(path, *bytes);
 }
 
 }  // namespace gait

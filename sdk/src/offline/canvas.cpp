@@ -1,5 +1,7 @@
 #include "canvas.h"
 
+#include "gait/offline/output_file.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -169,23 +171,26 @@ Status ensure_directory(const std::string& directory, const char* what) {
   return Status::Ok();
 }
 
-Status write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb,
-                 const char* what, const std::string& name) {
+Result<std::vector<uint8_t>> encode_png(int width, int height, const std::vector<uint8_t>& rgb,
+                                        const char* what, const std::string& name) {
   if (width <= 0 || height <= 0 ||
       rgb.size() != static_cast<size_t>(width) * static_cast<size_t>(height) * 3)
-    return {StatusCode::kInvalidArgument,
-            std::string(what) + ": " + name + ": expected " + std::to_string(width) + " x " +
-                std::to_string(height) + " RGB pixels, got " + std::to_string(rgb.size()) +
-                " bytes"};
+    return Status{StatusCode::kInvalidArgument,
+                  std::string(what) + ": " + name + ": expected " + std::to_string(width) + " x " +
+                      std::to_string(height) + " RGB pixels, got " + std::to_string(rgb.size()) +
+                      " bytes"};
   std::vector<uint8_t> png;
   if (!stbi_write_png_to_func(append_bytes, &png, width, height, 3, rgb.data(), width * 3))
-    return {StatusCode::kInternal, std::string(what) + ": PNG encoding failed for " + name};
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (f) f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  if (f) f.close();
-  if (!f)
-    return {StatusCode::kIoError,
-            std::string(what) + ": cannot write '" + path + "': " + std::strerror(errno)};
+    return Status{StatusCode::kInternal, std::string(what) + ": PNG encoding failed for " + name};
+  return png;
+}
+
+Status write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb,
+                 const char* what, const std::string& name) {
+  Result<std::vector<uint8_t>> png = encode_png(width, height, rgb, what, name);
+  if (!png.ok()) return png.status();
+  if (Status st = write_file_replacing(path, *png); !st.ok())
+    return {st.code(), std::string(what) + ": " + st.message()};
   return Status::Ok();
 }
 

@@ -74,8 +74,13 @@ class Canvas {
 // Errors: InvalidArgument on an empty path; IoError when it cannot be made.
 Status ensure_directory(const std::string& directory, const char* what);
 
-// Encodes width x height RGB pixels (row-major, top row first) as a PNG and
-// writes it to `path`. Errors: Internal when encoding fails (message names
+// Encodes width x height RGB pixels (row-major, top row first) as a PNG.
+// Errors: InvalidArgument for a pixel count that does not match; Internal
+// when encoding fails (messages name `name`).
+Result<std::vector<uint8_t>> encode_png(int width, int height, const std::vector<uint8_t>& rgb,
+                                        const char* what, const std::string& name);
+
+// encode_png(), then write_file_replacing() (output_file.h) to `path`. Errors: Internal when encoding fails (message names
 // `name`); IoError when the file cannot be written (message names the path).
 Status write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb,
                  const char* what, const std::string& name);

@@ -848,6 +848,16 @@ Result<Figures> render_figures(const Cycle& cycle, const FigureOptions& options)
   return f;
 }
 
+std::vector<std::string> figure_names(const FigureOptions& options) {
+  std::vector<std::string> names = {"phases", "deformations"};
+  if (options.foot_repair) names.push_back("foot_repair");
+  return names;
+}
+
+Result<std::vector<uint8_t>> encode_figure_png(const FigureImage& image) {
+  return raster::encode_png(image.width, image.height, image.rgb, "figures", image.name);
+}
+
 Status write_figure_png(const FigureImage& image, const std::string& path) {
   return raster::write_png(path, image.width, image.height, image.rgb, "figures", image.name);
 }

@@ -10,12 +10,13 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "gait/core/fk.h"
+#include "gait/offline/output_file.h"
 
 namespace gait {
 namespace {
@@ -371,8 +372,8 @@ void add_mesh(const SkinnedMesh& mesh, BufferBuilder& buf, tinygltf::Model& mode
 
 }  // namespace
 
-Status export_glb(const Character& character, const std::string& path,
-                  const GltfExportOptions& options) {
+Result<std::vector<uint8_t>> encode_glb(const Character& character,
+                                        const GltfExportOptions& options) {
   const bool with_mesh = options.include_mesh && character.mesh.has_value();
   GAIT_RETURN_IF_ERROR(validate_character(character, with_mesh));
   const Skeleton& s = character.skeleton;
@@ -422,25 +423,24 @@ Status export_glb(const Character& character, const std::string& path,
   model.scenes.push_back(std::move(scene));
   model.defaultScene = 0;
 
-  // tinygltf does not report a failed open, so check the path first.
-  {
-    std::ofstream probe(path, std::ios::binary | std::ios::trunc);
-    if (!probe)
-      return {StatusCode::kIoError, path + ": cannot open for writing: " + std::strerror(errno)};
-  }
   bool ok = false;
+  std::ostringstream out;
   try {
     tinygltf::TinyGLTF writer;
-    ok = writer.WriteGltfSceneToFile(&model, path, /*embedImages=*/true,
-                                     /*embedBuffers=*/true, /*prettyPrint=*/false,
-                                     /*writeBinary=*/true);
+    ok = writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/false, /*writeBinary=*/true);
   } catch (const std::exception& e) {
-    return {StatusCode::kIoError, path + ": writing glTF failed: " + e.what()};
+    return Status{StatusCode::kInternal, std::string("encoding glTF failed: ") + e.what()};
   }
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ok || ec || size < 12) return {StatusCode::kIoError, path + ": writing glTF failed"};
-  return Status::Ok();
+  const std::string bytes = out.str();
+  if (!ok || bytes.size() < 12) return Status{StatusCode::kInternal, "encoding glTF failed"};
+  return std::vector<uint8_t>(bytes.begin(), bytes.end());
+}
+
+Status export_glb(const Character& character, const std::string& path,
+                  const GltfExportOptions& options) {
+  Result<std::vector<uint8_t>> bytes = encode_glb(character, options);
+  if (!bytes.ok()) return bytes.status();
+  return write_file_replacing(path, *bytes);
 }
 
 }  // namespace gait

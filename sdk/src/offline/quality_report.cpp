@@ -544,7 +544,22 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
   return m;
 }
 
+// (x axis, y axis): the slices an animator asks about first.
+constexpr int kSlices[4][2] = {{0, 1}, {1, 2}, {0, 2}, {1, 3}};
+
 }  // namespace
+
+std::vector<std::string> quality_map_names() {
+  std::vector<std::string> names;
+  for (const auto& s : kSlices)
+    names.push_back(std::string(param_axis_name(ParamAxisId(s[0]))) + "_x_" +
+                    param_axis_name(ParamAxisId(s[1])));
+  return names;
+}
+
+Result<std::vector<uint8_t>> encode_map_png(const MapImage& map) {
+  return raster::encode_png(map.width, map.height, map.rgb, "quality maps", map.name);
+}
 
 std::vector<MapImage> render_quality_maps(const ParamBox& box,
                                           std::span<const QualitySample> samples) {
@@ -552,8 +567,6 @@ std::vector<MapImage> render_quality_maps(const ParamBox& box,
   int neutral[kParamAxisCount];
   for (int a = 0; a < kParamAxisCount; ++a)
     neutral[a] = neutral_index(axis_of(box, a), kNeutralValue[a]);
-  // (x axis, y axis): the slices an animator asks about first.
-  static constexpr int kSlices[4][2] = {{0, 1}, {1, 2}, {0, 2}, {1, 3}};
   std::vector<MapImage> maps;
   for (const auto& s : kSlices) maps.push_back(render_slice(box, samples, s[0], s[1], neutral));
   return maps;

@@ -143,6 +143,14 @@ struct Figures {
 
 Result<Figures> render_figures(const Cycle& cycle, const FigureOptions& options = {});
 
+// The file stems render_figures() gives for these options, in file order
+// ("phases", "deformations", and "foot_repair" unless options.foot_repair
+// is false): what write_figures() will write, known before it runs.
+std::vector<std::string> figure_names(const FigureOptions& options);
+
+// One image as PNG bytes. kInvalidArgument when its pixels do not match its size.
+Result<std::vector<uint8_t>> encode_figure_png(const FigureImage& image);
+
 // Writes one image as a PNG. IoError when the file cannot be written.
 Status write_figure_png(const FigureImage& image, const std::string& path);
 

@@ -2,7 +2,9 @@
 // Khronos glTF validator accepts without errors.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "gait/core/status.h"
 #include "gait/offline/character.h"
@@ -29,9 +31,15 @@ struct GltfExportOptions {
 //   matrices, or the inverse rest pose without a mesh), so a skeleton-only
 //   file imports again.
 // Errors: kInvalidArgument (inconsistent character: skeleton, clip or mesh
-// sizes disagree, non-finite values, indices out of range), kIoError (the
-// file cannot be written).
+// sizes disagree, non-finite values, indices out of range, an empty path),
+// kIoError (the target is a device, FIFO or folder, or cannot be written).
+// The file is written by write_file_replacing() (output_file.h): an existing
+// file is replaced only by a complete one.
 Status export_glb(const Character& character, const std::string& path,
                   const GltfExportOptions& options = {});
+
+// The same .glb as bytes in memory; the errors of export_glb() but kIoError.
+Result<std::vector<uint8_t>> encode_glb(const Character& character,
+                                        const GltfExportOptions& options = {});
 
 }  // namespace gait

@@ -112,6 +112,15 @@ struct MapImage {
 std::vector<MapImage> render_quality_maps(const ParamBox& box,
                                           std::span<const QualitySample> samples);
 
+// The file stems of render_quality_maps(), in its order ("turn_x_stride",
+// "stride_x_facing", "turn_x_facing", "stride_x_cadence"): what a bake will
+// write, known before it runs.
+std::vector<std::string> quality_map_names();
+
+// One map as PNG bytes. Errors: kInvalidArgument when its pixels do not
+// match its size.
+Result<std::vector<uint8_t>> encode_map_png(const MapImage& map);
+
 // Renders the maps and writes each as <directory>/<name>.png, creating the
 // directory if needed. `written` (optional) receives the paths written.
 // Errors: InvalidArgument from check_quality_grid; IoError when the directory
