@@ -48,6 +48,7 @@ Status PathFollower::set_path(Vec2 from, std::span<const Vec2> waypoints) {
   for (size_t i = 1; i < points_.size(); ++i)
     cumulative_[i] = cumulative_[i - 1] + glm::length(points_[i] - points_[i - 1]);
   segment_ = 0;
+  look_segment_ = 0;
   arrived_ = false;
   return Status::Ok();
 }
@@ -62,23 +63,32 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
   }
   const int last_seg = static_cast<int>(points_.size()) - 2;
   // Progress: the closest point on the current or a later segment (never go
-  // back, so a path that crosses itself is followed in order).
-  float best_d = 1e30f, best_s = 0.0f;
-  int best_seg = segment_;
-  // Only the next segment may take over, and only near the current one's
-  // end: a path that passes close to a later part of itself is not cut short.
-  const bool near_end = glm::length(points_[segment_ + 1] - position) < settings_.lookahead;
-  for (int i = segment_; i <= std::min(last_seg, segment_ + (near_end ? 1 : 0)); ++i) {
+  // back, so a path that crosses itself is followed in order). The next
+  // segment takes over only near the current one's end, so a path that
+  // passes close to a later part of itself is not cut short, and only when
+  // it is closer by more than kTakeOver (or by half its length when shorter:
+  // a dense path of tiny segments still advances). Each step moves segment_
+  // forward for good, so over a whole walk the steps are at most the
+  // segment count: amortized O(1) per update.
+  auto closest = [&](int i, float* s_at) {
     const float t = project(points_[i], points_[i + 1], position);
-    const Vec2 q = points_[i] + (points_[i + 1] - points_[i]) * t;
-    const float d = glm::length(position - q);
-    if (d < best_d - 1e-4f) {
-      best_d = d;
-      best_seg = i;
-      best_s = cumulative_[i] + t * (cumulative_[i + 1] - cumulative_[i]);
-    }
+    *s_at = cumulative_[i] + t * (cumulative_[i + 1] - cumulative_[i]);
+    return glm::length(position - (points_[i] + (points_[i + 1] - points_[i]) * t));
+  };
+  constexpr float kTakeOver = 1e-4f;  // m
+  float best_s = 0.0f;
+  float best_d = closest(segment_, &best_s);
+  while (segment_ < last_seg &&
+         glm::length(points_[segment_ + 1] - position) < settings_.lookahead) {
+    float s_next = 0.0f;
+    const float d_next = closest(segment_ + 1, &s_next);
+    const float margin =
+        std::min(kTakeOver, 0.5f * (cumulative_[segment_ + 2] - cumulative_[segment_ + 1]));
+    if (!(d_next < best_d - margin)) break;
+    ++segment_;
+    best_d = d_next;
+    best_s = s_next;
   }
-  segment_ = best_seg;
   const float total = cumulative_.back();
   const Vec2 end = points_.back();
   const float to_end = glm::length(end - position);
@@ -93,8 +103,13 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
   }
   // The lookahead point along the path.
   const float s_look = std::min(total, best_s + settings_.lookahead);
-  int k = segment_;
+  // The first segment at or after segment_ that reaches s_look, found from
+  // the last answer: s_look moves forward with the walk (back only within
+  // one segment), so this is amortized O(1) too.
+  int k = std::max(look_segment_, segment_);
   while (k < last_seg && cumulative_[k + 1] < s_look) ++k;
+  while (k > segment_ && cumulative_[k] >= s_look) --k;
+  look_segment_ = k;
   const float seg_len = cumulative_[k + 1] - cumulative_[k];
   const float t = seg_len > 0.0f ? (s_look - cumulative_[k]) / seg_len : 1.0f;
   Vec2 look = points_[k] + (points_[k + 1] - points_[k]) * t;

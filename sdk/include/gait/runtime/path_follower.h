@@ -56,6 +56,7 @@ class PathFollower {
   std::vector<Vec2> points_;  // from, then the waypoints
   std::vector<float> cumulative_;  // arc length at each point
   int segment_ = 0;               // progress: current segment index
+  int look_segment_ = 0;          // segment of the last lookahead point
   float last_heading_ = 0.0f;
   bool arrived_ = false;
 };
