@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <limits>
 #include <random>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -31,13 +30,116 @@ bool finite_transform(const Transform& t) {
          std::isfinite(t.rotation.y) && std::isfinite(t.rotation.z);
 }
 
+// The exact distance from a point to a polyline, as distance_to_polyline()
+// gives it, in about O(log n) per query instead of O(n): a binary tree over
+// runs of consecutive segments (consecutive segments of a path lie near
+// each other), each node with the bounding box of its run, searched nearest
+// box first and pruned by box distance. Written here because the measure
+// needs segment distances (not point neighbours, which FLANN gives).
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(std::span<const Vec2> pts) : pts_(pts.begin(), pts.end()) {
+    if (pts_.size() >= 2) build(0, static_cast<int>(pts_.size()) - 1);
+  }
+
+  float operator()(Vec2 p) const {
+    if (pts_.size() < 2) return distance_to_polyline(pts_, p);
+    float best = std::numeric_limits<float>::infinity();
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (n.left < 0) {
+        for (int i = n.first; i < n.last; ++i)
+          best = std::min(best, distance_to_polyline(std::span(pts_).subspan(i, 2), p));
+        continue;
+      }
+      const Node& a = nodes_[n.left];
+      const Node& b = nodes_[n.right];
+      const float da = box_distance(a, p), db = box_distance(b, p);
+      // Nearer child last, so it is searched first. The margin keeps a
+      // segment whose computed distance rounds below its box's bound.
+      const int near = da <= db ? n.left : n.right, far = da <= db ? n.right : n.left;
+      const float d_near = std::min(da, db), d_far = std::max(da, db);
+      if (d_far - margin(nodes_[far], p) < best) stack[top++] = far;
+      if (d_near - margin(nodes_[near], p) < best) stack[top++] = near;
+    }
+    return best;
+  }
+
+ private:
+  struct Node {
+    Vec2 lo, hi;
+    int first, last;  // segments [first, last)
+    int left = -1, right = -1;
+  };
+  static constexpr int kLeaf = 8;  // segments per leaf
+
+  int build(int first, int last) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back({pts_[first], pts_[first], first, last});
+    Vec2 lo = pts_[first], hi = pts_[first];
+    for (int i = first + 1; i <= last; ++i) {
+      lo = glm::min(lo, pts_[i]);
+      hi = glm::max(hi, pts_[i]);
+    }
+    nodes_[id].lo = lo;
+    nodes_[id].hi = hi;
+    if (last - first > kLeaf) {
+      const int mid = first + (last - first) / 2;
+      const int l = build(first, mid);
+      const int r = build(mid, last);
+      nodes_[id].left = l;
+      nodes_[id].right = r;
+    }
+    return id;
+  }
+  static float box_distance(const Node& n, Vec2 p) {
+    const Vec2 d = glm::max(glm::max(n.lo - p, p - n.hi), Vec2(0.0f));
+    return glm::length(d);
+  }
+  static float margin(const Node& n, Vec2 p) {
+    const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(n.lo.x), std::abs(n.lo.y),
+                              std::abs(n.hi.x), std::abs(n.hi.y)});
+    return 1e-6f * (1.0f + m);
+  }
+
+  std::vector<Vec2> pts_;
+  std::vector<Node> nodes_;
+};
+
 }  // namespace
+
+float default_follow_time(float path_length_m, float speed_mps) {
+  const double t = 3.0 * path_length_m / std::max(speed_mps, kMinPathSpeed) + 8.0;
+  return static_cast<float>(std::min(t, static_cast<double>(kMaxFollowTime)));
+}
 
 Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, const PathSpec& spec,
                                      const FollowOptions& o) {
   if (!index) return Status{StatusCode::kInvalidArgument, "follow: the ParamIndex is null"};
-  if (!(o.dt > 0.0f) || !std::isfinite(o.dt))
-    return Status{StatusCode::kInvalidArgument, "follow: dt must be positive"};
+  if (!(o.dt >= 1e-4f && o.dt <= 1.0f))
+    return Status{StatusCode::kInvalidArgument, "follow: dt must be 0.0001..1 s"};
+  if (!(o.max_time >= 0.0f && o.max_time <= kMaxFollowTime))
+    return Status{StatusCode::kInvalidArgument,
+                  "follow: max_time must be 0 (from the path) or at most " +
+                      std::to_string(static_cast<int>(kMaxFollowTime)) + " s"};
+  // A speed below the stand speed never moves the character: the walk would
+  // only end at max_time.
+  auto too_slow = [&](float v) { return !(v >= o.controller.stand_speed) || !std::isfinite(v); };
+  if (too_slow(spec.speed))
+    return Status{StatusCode::kInvalidArgument,
+                  spec.name + ": speed " + std::to_string(spec.speed) +
+                      " m/s is below the controller's stand speed " +
+                      std::to_string(o.controller.stand_speed) +
+                      " m/s: the character would stand still"};
+  for (const auto& [at, v] : spec.speed_changes)
+    if (too_slow(v))
+      return Status{StatusCode::kInvalidArgument,
+                    spec.name + ": a speed change to " + std::to_string(v) +
+                        " m/s is below the controller's stand speed " +
+                        std::to_string(o.controller.stand_speed) + " m/s"};
   Result<std::unique_ptr<Controller>> made = Controller::create(index, o.controller);
   if (!made.ok()) return made.status();
   Controller& ctl = **made;
@@ -55,7 +157,13 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   FollowMeasures& m = result.measures;
   m.path_length_m = path_length(reference);
   m.expected_time_s = m.path_length_m / spec.speed;
-  const float max_time = o.max_time > 0.0f ? o.max_time : 3.0f * m.expected_time_s + 8.0f;
+  const double max_time =
+      o.max_time > 0.0f ? o.max_time : default_follow_time(m.path_length_m, spec.speed);
+  // Time is counted in ticks (a float clock stops advancing at 2^19 s of
+  // 1/60 s ticks and runs short well before).
+  const auto max_ticks = static_cast<int64_t>(std::ceil(max_time / o.dt - 1e-9));
+  const auto record_ticks = static_cast<int64_t>(std::floor(o.record_max_time / o.dt + 1e-9));
+  PolylineDistance path_distance(reference);
 
   // Reference heights of the contact points: their lowest in the cycle.
   int tip[kSideCount];
@@ -105,11 +213,13 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   double skate_phase[kFootPhaseCount] = {0.0, 0.0, 0.0, 0.0};  // by the foot's phase
   int ik_fail = 0;
   size_t next_speed = 0, next_retarget = 0;
-  float t = 0.0f;
   float pop = 0.0f;
+  int64_t ran = 0;  // ticks run
   // Responsiveness bookkeeping.
   float heading_event = -1.0f, speed_event = -1.0f, speed_from = 0.0f, speed_to = 0.0f;
-  for (int tick = 0; t < max_time; ++tick, t += o.dt) {
+  for (int64_t tick = 0; tick < max_ticks; ++tick) {
+    const auto t = static_cast<float>(static_cast<double>(tick) * o.dt);  // s, at the tick's start
+    ran = tick + 1;
     // Speed schedule by arc length travelled (from the follower's remaining).
     const float travelled = m.path_length_m - glm::length(reference.back() - ctl.position());
     while (next_speed < spec.speed_changes.size() &&
@@ -127,6 +237,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
     while (next_retarget < spec.retargets.size() && spec.retargets[next_retarget].first <= t) {
       GAIT_RETURN_IF_ERROR(follower.set_target(ctl.position(), spec.retargets[next_retarget].second));
       reference.assign(follower.points().begin(), follower.points().end());
+      path_distance = PolylineDistance(reference);
       ++next_retarget;
     }
     FollowCommand cmd;
@@ -197,7 +308,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
     }
     std::copy(local.begin(), local.end(), prev_local.begin());
     // Path error and responsiveness.
-    const float err = distance_to_polyline(reference, ctl.position());
+    const float err = path_distance(ctl.position());
     path_err_sum += err;
     m.path_error_max_m = std::max(m.path_error_max_m, err);
     const float facing = yaw_of(root.rotation);
@@ -211,18 +322,21 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
         std::abs(ctl.speed() - speed_from) >= 0.9f * std::abs(speed_to - speed_from))
       m.speed_response_s = t - speed_event;
     if (o.record) {
-      result.record.root.push_back(root);
-      result.record.local.insert(result.record.local.end(), local.begin(), local.end());
+      if (tick < record_ticks) {
+        result.record.root.push_back(root);
+        result.record.local.insert(result.record.local.end(), local.begin(), local.end());
+      } else {
+        result.record.truncated = true;
+      }
     }
     if (cmd.arrived && ctl.state() == LocomotionState::kStanding &&
         next_retarget >= spec.retargets.size()) {
       m.arrived = true;
-      t += o.dt;
       break;
     }
   }
   result.record.dt = o.dt;
-  m.time_s = t;
+  m.time_s = static_cast<float>(static_cast<double>(ran) * o.dt);
   m.final_error_m = glm::length(ctl.position() - reference.back());
   m.arrived = m.arrived && m.final_error_m <= 0.15f;
   m.foot_skate_cm_s = m.ticks ? static_cast<float>(100.0 * skate / (m.ticks * o.dt)) : 0.0f;

@@ -46,12 +46,21 @@ Result<PathSpec> parse_path_json(const std::string& text, const std::string& sou
 // one that is not a regular file or cannot be read.
 Result<PathSpec> load_path_json(const std::string& path);
 
+// The longest walk simulate_follow() simulates (s): a day and a bit, i.e.
+// 100 km at 1.2 m/s, 6 million ticks at 60 Hz.
+inline constexpr float kMaxFollowTime = 100000.0f;
+// The default time limit of a walk (s): 3 x (length / speed) + 8, at most
+// kMaxFollowTime.
+float default_follow_time(float path_length_m, float speed_mps);
+
 struct FollowOptions {
-  float dt = 1.0f / 60.0f;    // tick (s)
-  float max_time = 0.0f;      // s; 0 = 3 x (length / speed) + 8
+  float dt = 1.0f / 60.0f;    // tick (s), 0.0001..1
+  // Simulated time limit (s), at most kMaxFollowTime; 0 = default_follow_time().
+  float max_time = 0.0f;
   ControllerSettings controller;
   PathFollowerSettings follower;  // speed and facing come from the PathSpec
-  bool record = false;        // keep every tick's pose (for export)
+  bool record = false;        // keep every tick's pose (for export) ...
+  float record_max_time = 600.0f;  // ... for at most this long (s); then FollowRecord::truncated
 };
 
 struct FollowMeasures {
@@ -87,6 +96,7 @@ struct FollowRecord {
   float dt = 0.0f;
   std::vector<Transform> root;    // per tick
   std::vector<Transform> local;   // per tick, joint_count each
+  bool truncated = false;         // the walk went on past FollowOptions::record_max_time
 };
 
 struct FollowResult {
@@ -94,6 +104,13 @@ struct FollowResult {
   FollowRecord record;  // when FollowOptions::record
 };
 
+// Walks the path at a fixed tick until the character stands at its end or
+// the time limit. Errors: kInvalidArgument for a null index, dt or max_time
+// out of range, or a path speed (or speed change) below the controller's
+// stand_speed (the character would never move); the Controller's and
+// PathFollower's own errors. Work is O(ticks x joints) plus O(waypoints):
+// path progress and the path-error measure cost amortized O(1) and
+// O(log waypoints) per tick.
 Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, const PathSpec& path,
                                      const FollowOptions& options = {});
 
