@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -16,10 +17,12 @@ namespace gait {
 namespace {
 
 // Evaluates params[i] into out[i] on `threads` threads; reports progress from
-// the calling thread.
-void evaluate_all(const MotionAsset& prepared, const std::vector<DeformParams>& params,
-                  std::vector<QualitySample>* out, int threads, int done_before, int total,
-                  const std::function<void(int, int)>& progress) {
+// the calling thread (done_before + done of `total`; the final report only
+// when `last`, so that one progress bar reaches its end once). A thread the
+// OS refuses to start stops the others and is returned as kIoError.
+Status evaluate_all(const MotionAsset& prepared, const std::vector<DeformParams>& params,
+                    std::vector<QualitySample>* out, int threads, int done_before, int total,
+                    bool last, const std::function<void(int, int)>& progress) {
   out->resize(params.size());
   std::atomic<size_t> next{0};
   std::atomic<size_t> done{0};
@@ -34,20 +37,36 @@ void evaluate_all(const MotionAsset& prepared, const std::vector<DeformParams>& 
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  if (!progress) {
-    work();
-  } else {
-    // The caller's thread works too, reporting between chunks.
-    std::thread reporter_free_worker(work);
-    while (done.load() < params.size()) {
-      progress(done_before + static_cast<int>(done.load()), total);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // With a progress callback the caller's thread only reports; one more
+  // worker takes its place.
+  const int workers = progress ? threads : threads - 1;
+  Status started = Status::Ok();
+  for (int t = 0; t < workers; ++t) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error& e) {
+      started = {StatusCode::kIoError, "bake: the OS refused to start worker thread " +
+                                           std::to_string(t + 1) + " of " +
+                                           std::to_string(workers) + " (" + e.what() +
+                                           "); ask for fewer threads"};
+      next.store(params.size());  // the running ones stop after their chunk
+      break;
     }
-    reporter_free_worker.join();
-    progress(done_before + static_cast<int>(params.size()), total);
+  }
+  if (started.ok()) {
+    if (!progress) {
+      work();
+    } else {
+      while (done.load() < params.size()) {
+        progress(done_before + static_cast<int>(done.load()), total);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
   }
   for (auto& t : pool) t.join();
+  if (!started.ok()) return started;
+  if (progress && last) progress(done_before + static_cast<int>(params.size()), total);
+  return Status::Ok();
 }
 
 bool same_validity(const QualitySample& a, const QualitySample& b) {
@@ -69,8 +88,14 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
   if (static_cast<long long>(box.turn.count) * box.stride.count * box.facing.count *
           box.cadence.count > 20'000'000)
     return Status{StatusCode::kOutOfRange, "the parameter grid has over 20 million samples"};
+  if (o.threads < 0 || o.threads > max_bake_threads())
+    return Status{StatusCode::kOutOfRange,
+                  "bake: threads " + std::to_string(o.threads) + " is outside 0.." +
+                      std::to_string(max_bake_threads()) + " (4 x the " +
+                      std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+                      " hardware threads; 0 = all of them)"};
   const int threads =
-      o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+      o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   // 1. The grid, cadence fastest (ParamBox::grid_index).
   std::vector<DeformParams> params;
@@ -83,7 +108,8 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
                             box.cadence.value(ic)});
   const int grid = static_cast<int>(params.size());
   std::vector<QualitySample> samples;
-  evaluate_all(rig, params, &samples, threads, 0, grid, o.progress);
+  GAIT_RETURN_IF_ERROR(evaluate_all(rig, params, &samples, threads, 0, grid,
+                                    /*last=*/box.refine_levels <= 0, o.progress));
 
   // 2. Refinement: bisect between grid neighbours (along turn, stride and
   // facing) whose validity differs, `refine_levels` times, keeping the half
@@ -115,13 +141,18 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
                         0.5f * (a.facing + b.facing), 0.5f * (a.cadence + b.cadence)};
   };
   int refined = 0;
+  // Every level evaluates one midpoint per edge: the whole bake's total is
+  // known now, and the one progress bar goes on to it.
+  const int total = grid + static_cast<int>(edges.size()) * std::max(0, box.refine_levels);
+  if (o.progress && box.refine_levels > 0 && edges.empty()) o.progress(grid, grid);
   for (int level = 0; level < box.refine_levels && !edges.empty(); ++level) {
     std::vector<DeformParams> mids;
     mids.reserve(edges.size());
     for (const Edge& e : edges) mids.push_back(mid(e.valid_side, e.invalid_side));
     std::vector<QualitySample> out;
-    const int total = static_cast<int>(samples.size() + mids.size());
-    evaluate_all(rig, mids, &out, threads, static_cast<int>(samples.size()), total, o.progress);
+    GAIT_RETURN_IF_ERROR(evaluate_all(rig, mids, &out, threads, static_cast<int>(samples.size()),
+                                      total, /*last=*/level + 1 == box.refine_levels,
+                                      o.progress));
     for (size_t i = 0; i < edges.size(); ++i) {
       if (out[i].valid()) edges[i].valid_side = mids[i];
       else edges[i].invalid_side = mids[i];
@@ -146,6 +177,10 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
   result.asset = *asset;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+int max_bake_threads() {
+  return 4 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 std::function<void(int, int)> terminal_progress_bar(const char* label) {

@@ -12,10 +12,14 @@
 
 namespace gait {
 
+// The most worker threads a bake takes: 4 x the hardware threads (more only
+// add switching; tens of thousands exhaust the OS).
+int max_bake_threads();
+
 struct BakeOptions {
   ParamBox box;              // grid and refinement levels
   QualitySettings settings;  // thresholds (stored in the asset)
-  int threads = 0;           // 0 = every hardware thread
+  int threads = 0;           // 0 = every hardware thread; at most max_bake_threads()
   // Called from the baking threads' coordinator (never concurrently) with
   // the samples done so far and the current total; optional.
   std::function<void(int done, int total)> progress;
@@ -36,6 +40,12 @@ struct BakeResult {
   BakeStats stats;
 };
 
+// Errors: those of MotionAsset::create() for the box and settings;
+// kOutOfRange for a grid of over 20 million samples or threads outside
+// 0..max_bake_threads(); kIoError when the OS refuses to start a worker
+// thread (the message says which; the threads started are joined first).
+// A bake in which no sample is valid is not an error here: BakeStats::valid
+// is 0, and ParamIndex::build() refuses the asset.
 Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& options = {});
 
 // A progress bar for a terminal: "[#####.....]  45%  33345/74100" on stderr,
