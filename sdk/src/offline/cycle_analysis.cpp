@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gait/core/fk.h"
+#include "gait/offline/walk_check.h"
 
 namespace gait {
 namespace {
@@ -638,6 +639,7 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   out.report.source_first = first + best_a;
   out.report.source_last = first + best_a + pw - (mode == Mode::kWrap ? 1 : 0);
   out.report.root_motion_derived = derived;
+  GAIT_RETURN_IF_ERROR(check_walk(out.report, ch.name, ch.clip.fps));
   return out;
 }
 

@@ -76,12 +76,20 @@ int common_ancestor(const Skeleton& s, int a, int b) {
   return kNoJoint;
 }
 
+// The joint names for an error message: the first 40 (each cut at 60
+// characters), then how many more, so a skeleton of thousands of joints
+// still gives one short line.
 std::string joint_list(const Skeleton& s) {
+  constexpr int kShown = 40;
+  constexpr size_t kNameChars = 60;
   std::ostringstream out;
-  for (int i = 0; i < s.joint_count(); ++i) {
+  for (int i = 0; i < s.joint_count() && i < kShown; ++i) {
     if (i) out << ", ";
-    out << s.names[i];
+    const std::string& n = s.names[i];
+    out << (n.size() > kNameChars ? n.substr(0, kNameChars) + "..." : n);
   }
+  if (s.joint_count() > kShown)
+    out << " and " << s.joint_count() - kShown << " more (" << s.joint_count() << " joints)";
   return out.str();
 }
 
