@@ -1,33 +1,129 @@
 #include "cli_common.h"
 
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
+
+#include "gait/offline/asset_writer.h"
+#include "gait/offline/gltf_exporter.h"
 
 namespace gait::cli {
 
-void SourceOptions::add_to(CLI::App* app) {
-  app->add_option("file", file, "glTF 2.0 (.gltf/.glb) or BVH (.bvh) walk clip");
-  app->add_flag("--builtin", builtin, "use the built-in procedural walker (the default without a file)");
-  app->add_option("--clip", clip, "glTF animation name (default: Walking/Walk or the first)");
-  app->add_option("--clip-index", clip_index, "glTF animation index");
-  app->add_option("--legs", legs,
-                  "leg joints: hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]");
-  app->add_option("--scale", scale, "BVH metres per file unit (default: detect from the leg length)");
-  app->add_option("--up", up, "BVH up axis: auto, y or z")->check(CLI::IsMember({"auto", "y", "z"}));
+int usage_error(const std::string& message, const std::string& command) {
+  std::cerr << "gait: " << message << "\n"
+            << "run 'gait " << (command.empty() ? "" : command + " ") << "--help' for the options\n";
+  return kExitUsage;
+}
+
+int fail(const Status& status) {
+  std::cerr << "gait: " << status.to_string() << "\n";
+  return kExitFailure;
+}
+
+namespace {
+
+// The value as typed, shortened for a message.
+std::string typed(const std::string& s) {
+  return "'" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "'";
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+CLI::Validator number_in(double lo, double hi, bool open_low) {
+  const std::string range = (open_low ? "above " + number_text(lo) + " and up to "
+                                      : "from " + number_text(lo) + " to ") +
+                            number_text(hi);
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) ||
+            (open_low ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+          return typed(s) + " is not a number " + range;
+        return {};
+      },
+      "number " + range);
+}
+
+CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string range = "from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        long long v = 0;
+        const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || ec != std::errc() || p != s.data() + s.size() || v < lo || v > hi)
+          return typed(s) + " is not a whole number " + range;
+        return {};
+      },
+      "integer " + range);
+}
+
+void SourceOptions::add_to(CLI::App* a) {
+  app = a;
+  a->add_option("file", file, "glTF 2.0 (.gltf/.glb) or BVH (.bvh) walk clip");
+  a->add_flag("--builtin", builtin, "use the built-in procedural walker (the default without a file)");
+  a->add_option("--clip", clip, "glTF animation name (default: Walking/Walk or the first)");
+  a->add_option("--clip-index", clip_index, "glTF animation index")->check(integer_in(0, 1 << 20));
+  a->add_option("--legs", legs,
+                "leg joints: hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]");
+  a->add_option("--scale", scale, "BVH metres per file unit (default: detect from the leg length)")
+      ->check(number_in(0.0, 1000.0, /*open_low=*/true));
+  a->add_option("--up", up, "BVH up axis: auto, y or z")->check(CLI::IsMember({"auto", "y", "z"}));
+}
+
+bool SourceOptions::is_gait_asset() const { return !file.empty() && lower_extension(file) == ".gait"; }
+
+std::string SourceOptions::check(bool assets) const {
+  auto given_opt = [&](const char* name) { return app && app->count(name) > 0; };
+  if (builtin && !file.empty()) return "give a file or --builtin, not both";
+  const std::string ext = lower_extension(file);
+  const bool gltf = ext == ".gltf" || ext == ".glb";
+  const bool bvh = ext == ".bvh";
+  if (!file.empty() && !gltf && !bvh && !(assets && ext == ".gait"))
+    return "'" + file + "': expected a .gltf, .glb or .bvh file" +
+           std::string(assets ? " or a baked .gait asset" : "") + " (any case)";
+  const std::string what = use_builtin() ? "the built-in walker" : "'" + file + "'";
+  if (given_opt("--clip") && given_opt("--clip-index"))
+    return "--clip and --clip-index choose the same thing; give one";
+  if (!gltf && (given_opt("--clip") || given_opt("--clip-index")))
+    return std::string(given_opt("--clip") ? "--clip" : "--clip-index") +
+           " chooses a glTF animation, but " + what +
+           (bvh ? " is a BVH file, which holds one clip"
+                : is_gait_asset() ? " is a baked asset" : " has one clip");
+  if (!bvh && (given_opt("--scale") || given_opt("--up")))
+    return std::string(given_opt("--scale") ? "--scale" : "--up") + " is for BVH files, not " +
+           what;
+  if (is_gait_asset() && given_opt("--legs"))
+    return "--legs is for clips, not the baked asset '" + file + "'";
+  if (!legs.empty()) {
+    Result<LegMapNames> parsed = parse_leg_map_names(legs);
+    if (!parsed.ok()) return "--legs: " + parsed.status().message();
+  }
+  return {};
+}
+
+ImportOptions SourceOptions::import_options() const {
+  ImportOptions io;
+  io.gltf.clip_name = clip;
+  io.gltf.clip_index = clip_index;
+  io.bvh.scale = scale;
+  io.bvh.up = up == "y" ? UpAxis::kY : up == "z" ? UpAxis::kZ : UpAxis::kAuto;
+  return io;
 }
 
 Result<LoadedSource> load_source(const SourceOptions& o) {
   LoadedSource out;
   if (o.use_builtin()) {
-    if (!o.file.empty())
-      return Status{StatusCode::kInvalidArgument, "give a file or --builtin, not both"};
     out.character = builtin_character();
   } else {
-    ImportOptions io;
-    io.gltf.clip_name = o.clip;
-    io.gltf.clip_index = o.clip_index;
-    io.bvh.scale = o.scale;
-    io.bvh.up = o.up == "y" ? UpAxis::kY : o.up == "z" ? UpAxis::kZ : UpAxis::kAuto;
-    Result<Character> ch = import_character(o.file, io);
+    Result<Character> ch = import_character(o.file, o.import_options());
     if (!ch.ok()) return ch.status();
     out.character = std::move(ch).value();
   }
@@ -46,11 +142,6 @@ Result<LoadedSource> load_source(const SourceOptions& o) {
                   out.character.source + ": " + analysis.status().message()};
   out.analysis = std::move(analysis).value();
   return out;
-}
-
-int fail(const Status& status) {
-  std::cerr << "gait: " << status.to_string() << "\n";
-  return 1;
 }
 
 }  // namespace gait::cli

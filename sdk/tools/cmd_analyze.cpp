@@ -14,6 +14,10 @@ void add_analyze(CLI::App& app, int* exit_code) {
   opts->add_to(cmd);
   cmd->add_flag("--json", *json, "print one JSON object instead of the table");
   cmd->callback([opts, json, exit_code] {
+    if (const std::string e = opts->check(false); !e.empty()) {
+      *exit_code = usage_error(e, "analyze");
+      return;
+    }
     Result<LoadedSource> src = load_source(*opts);
     if (!src.ok()) {
       *exit_code = fail(src.status());

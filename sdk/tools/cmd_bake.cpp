@@ -1,4 +1,5 @@
 // gait bake FILE|--builtin -o OUT.gait [--maps DIR] [--json]
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -12,14 +13,46 @@
 
 namespace gait::cli {
 
-void BakeCliOptions::add_to(CLI::App* app) {
-  app->add_option("--turn-range", turn, "turn per cycle, degrees: MIN MAX")->expected(2);
-  app->add_option("--stride-range", stride, "stride scale: MIN MAX")->expected(2);
-  app->add_option("--facing-range", facing, "facing offset, degrees: MIN MAX")->expected(2);
-  app->add_option("--cadence-range", cadence, "cadence: MIN MAX")->expected(2);
-  app->add_option("--grid", grid, "grid points per axis: TURN STRIDE FACING CADENCE")->expected(4);
-  app->add_option("--refine", refine, "refinement passes near the valid boundary (0 = off)");
-  app->add_option("--threads", threads, "worker threads (0 = all cores)");
+void BakeCliOptions::add_to(CLI::App* a) {
+  app = a;
+  a->add_option("--turn-range", turn, "turn per cycle, degrees: MIN MAX")
+      ->expected(2)
+      ->check(number_in(-360.0, 360.0));
+  a->add_option("--stride-range", stride, "stride scale: MIN MAX")
+      ->expected(2)
+      ->check(number_in(0.0, 10.0));
+  a->add_option("--facing-range", facing, "facing offset, degrees: MIN MAX")
+      ->expected(2)
+      ->check(number_in(-180.0, 180.0));
+  a->add_option("--cadence-range", cadence, "cadence: MIN MAX")
+      ->expected(2)
+      ->check(number_in(0.0, 5.0, /*open_low=*/true));
+  a->add_option("--grid", grid, "grid points per axis: TURN STRIDE FACING CADENCE")
+      ->expected(4)
+      ->check(integer_in(1, 10000));
+  a->add_option("--refine", refine, "refinement passes near the valid boundary (0 = off)")
+      ->check(integer_in(0, 8));
+  a->add_option("--threads", threads, "worker threads (0 = all cores)")
+      ->check(integer_in(0, max_bake_threads()));
+}
+
+std::string BakeCliOptions::check() const {
+  const std::pair<const char*, const std::vector<float>*> ranges[] = {
+      {"--turn-range", &turn}, {"--stride-range", &stride},
+      {"--facing-range", &facing}, {"--cadence-range", &cadence}};
+  for (const auto& [name, v] : ranges)
+    if ((*v)[0] > (*v)[1]) {
+      std::string typed;
+      if (app)
+        for (const std::string& s : app->get_option(name)->results()) typed += " " + s;
+      return std::string(name) + typed + ": MIN is above MAX";
+    }
+  const long long count = 1LL * grid[0] * grid[1] * grid[2] * grid[3];
+  if (count > 20'000'000)
+    return "--grid " + std::to_string(grid[0]) + " " + std::to_string(grid[1]) + " " +
+           std::to_string(grid[2]) + " " + std::to_string(grid[3]) + ": " +
+           std::to_string(count) + " samples, more than a bake takes (20,000,000)";
+  return {};
 }
 
 ParamBox BakeCliOptions::box() const {
@@ -33,8 +66,30 @@ ParamBox BakeCliOptions::box() const {
   return b;
 }
 
+namespace {
+
+// The ranges that leave out the neutral deformation (turn 0, stride 1,
+// facing 0, cadence 1), which a walk cycle keeps valid by construction.
+std::string ranges_without_neutral(const ParamBox& b) {
+  std::string out;
+  auto add = [&](const char* name, const ParamAxis& a, float neutral, float unit, const char* u) {
+    if (neutral >= a.min && neutral <= a.max) return;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%s%s %g %g%s (leaves out %g)", out.empty() ? "" : ", ", name,
+                  a.min / unit, a.max / unit, u, neutral / unit);
+    out += buf;
+  };
+  const float deg = kPi / 180.0f;
+  add("--turn-range", b.turn, 0.0f, deg, " deg");
+  add("--stride-range", b.stride, 1.0f, 1.0f, "");
+  add("--facing-range", b.facing, 0.0f, deg, " deg");
+  add("--cadence-range", b.cadence, 1.0f, 1.0f, "");
+  return out;
+}
+
+}  // namespace
+
 Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions& o,
-                            const std::string& asset_path, const std::string& maps_dir,
                             bool progress) {
   BakeOptions bo;
   bo.box = o.box();
@@ -44,15 +99,31 @@ Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions&
   if (!r.ok()) return r.status();
   BakeOutput out;
   out.result = std::move(r).value();
+  const BakeStats& s = out.result.stats;
+  if (s.valid == 0) {
+    // An asset without a valid sample is useless (no controller can use
+    // it): say which limits to widen instead of writing it.
+    std::string why =
+        "bake: none of the " + std::to_string(s.samples) + " samples is valid (IK " +
+        std::to_string(s.discarded[static_cast<int>(DiscardReason::kIk)]) + ", continuity " +
+        std::to_string(s.discarded[static_cast<int>(DiscardReason::kContinuity)]) +
+        ", collision " + std::to_string(s.discarded[static_cast<int>(DiscardReason::kCollision)]) +
+        " discarded); ";
+    const std::string excluded = ranges_without_neutral(bo.box);
+    if (!excluded.empty())
+      why += "widen " + excluded + " to take in the clip's own motion (turn 0, stride 1, facing 0, "
+             "cadence 1)";
+    else
+      why += "even the clip's own motion fails the quality limits: check the leg map (--legs) "
+             "and that the clip is a clean walk cycle (gait analyze)";
+    return Status{StatusCode::kUnsupported, why};
+  }
   const MotionAsset& a = *out.result.asset;
   out.coverage = compute_coverage(a.box(), a.samples());
-  if (!asset_path.empty()) GAIT_RETURN_IF_ERROR(write_motion_asset(a, asset_path));
-  if (!maps_dir.empty())
-    GAIT_RETURN_IF_ERROR(write_quality_maps(a.box(), a.samples(), maps_dir, &out.maps));
   return out;
 }
 
-std::string bake_json(const BakeOutput& b, int indent) {
+std::string bake_json(const BakeOutput& b, const std::vector<std::string>& maps, int indent) {
   const BakeStats& s = b.result.stats;
   nlohmann::ordered_json j;
   j["samples"] = s.samples;
@@ -70,8 +141,34 @@ std::string bake_json(const BakeOutput& b, int indent) {
   j["speed_range_mps"] = n.any ? nlohmann::json::array({n.min_mps, n.max_mps})
                                : nlohmann::json::array();
   j["coverage"] = coverage_json(b.coverage);
-  j["maps"] = b.maps;
+  j["maps"] = maps;
   return j.dump(indent);
+}
+
+Status declare_maps(Outputs& outputs, const std::string& dir, const char* option,
+                    std::vector<std::string>* paths) {
+  GAIT_RETURN_IF_ERROR(outputs.add_folder(dir, option));
+  for (const std::string& name : quality_map_names()) {
+    const std::string p = (std::filesystem::path(dir) / (name + ".png")).string();
+    GAIT_RETURN_IF_ERROR(outputs.add_file(p, ".png", option));
+    paths->push_back(p);
+  }
+  return Status::Ok();
+}
+
+Status stage_maps(Outputs& outputs, const MotionAsset& asset,
+                  const std::vector<std::string>& paths) {
+  GAIT_RETURN_IF_ERROR(check_quality_grid(asset.box(), asset.samples()));
+  const std::vector<MapImage> maps = render_quality_maps(asset.box(), asset.samples());
+  if (maps.size() != paths.size())
+    return {StatusCode::kInternal, "quality maps: " + std::to_string(maps.size()) +
+                                       " rendered, " + std::to_string(paths.size()) + " expected"};
+  for (size_t i = 0; i < maps.size(); ++i) {
+    Result<std::vector<uint8_t>> png = encode_map_png(maps[i]);
+    if (!png.ok()) return png.status();
+    GAIT_RETURN_IF_ERROR(outputs.stage(paths[i], *png));
+  }
+  return Status::Ok();
 }
 
 void add_bake(CLI::App& app, int* exit_code) {
@@ -87,18 +184,42 @@ void add_bake(CLI::App& app, int* exit_code) {
   cmd->add_option("--maps", *maps, "folder for the PNG maps of the quality space");
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->callback([=] {
+    for (const std::string& e : {opts->check(false), bopts->check()})
+      if (!e.empty()) {
+        *exit_code = usage_error(e, "bake");
+        return;
+      }
+    // Every output checked (and its temporary file made) before any work.
+    Outputs outputs;
+    outputs.add_input(opts->file);
+    std::vector<std::string> map_paths;
+    Status declared = outputs.add_file(*out, ".gait", "-o");
+    if (declared.ok() && !maps->empty()) declared = declare_maps(outputs, *maps, "--maps", &map_paths);
+    if (!declared.ok()) {
+      *exit_code = fail(declared);
+      return;
+    }
     Result<LoadedSource> src = load_source(*opts);
     if (!src.ok()) {
       *exit_code = fail(src.status());
       return;
     }
-    Result<BakeOutput> b = run_bake(src->analysis, *bopts, *out, *maps, true);
+    Result<BakeOutput> b = run_bake(src->analysis, *bopts, true);
     if (!b.ok()) {
       *exit_code = fail(b.status());
       return;
     }
+    const MotionAsset& asset = *b->result.asset;
+    Result<std::vector<uint8_t>> bytes = encode_motion_asset(asset, *out);
+    Status st = bytes.ok() ? outputs.stage(*out, *bytes) : bytes.status();
+    if (st.ok() && !map_paths.empty()) st = stage_maps(outputs, asset, map_paths);
+    if (st.ok()) st = outputs.commit();
+    if (!st.ok()) {
+      *exit_code = fail(st);
+      return;
+    }
     if (*json) {
-      std::cout << bake_json(*b) << "\n";
+      std::cout << bake_json(*b, map_paths) << "\n";
       return;
     }
     const BakeStats& s = b->result.stats;
@@ -106,7 +227,7 @@ void add_bake(CLI::App& app, int* exit_code) {
               << s.refined_samples << " refined) in " << s.seconds << " s on " << s.threads
               << " threads\n"
               << coverage_table_markdown(b->coverage) << "wrote " << *out << "\n";
-    for (const std::string& m : b->maps) std::cout << "wrote " << m << "\n";
+    for (const std::string& m : map_paths) std::cout << "wrote " << m << "\n";
   });
 }
 

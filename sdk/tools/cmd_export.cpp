@@ -15,22 +15,31 @@ void add_export(CLI::App& app, int* exit_code) {
   opts->add_to(cmd);
   cmd->add_option("-o,--output", *out, "output .glb")->required();
   cmd->callback([opts, out, exit_code] {
+    if (const std::string e = opts->check(false); !e.empty()) {
+      *exit_code = usage_error(e, "export");
+      return;
+    }
+    Outputs outputs;
+    outputs.add_input(opts->file);
+    if (Status st = outputs.add_file(*out, ".glb", "-o"); !st.ok()) {
+      *exit_code = fail(st);
+      return;
+    }
     Character ch;
     if (opts->use_builtin()) {
       ch = builtin_character();
     } else {
-      ImportOptions io;
-      io.gltf.clip_name = opts->clip;
-      io.gltf.clip_index = opts->clip_index;
-      io.bvh.scale = opts->scale;
-      Result<Character> r = import_character(opts->file, io);
+      Result<Character> r = import_character(opts->file, opts->import_options());
       if (!r.ok()) {
         *exit_code = fail(r.status());
         return;
       }
       ch = std::move(r).value();
     }
-    if (Status st = export_glb(ch, *out); !st.ok()) {
+    Result<std::vector<uint8_t>> glb = encode_glb(ch);
+    Status st = glb.ok() ? outputs.stage(*out, *glb) : glb.status();
+    if (st.ok()) st = outputs.commit();
+    if (!st.ok()) {
       *exit_code = fail(st);
       return;
     }

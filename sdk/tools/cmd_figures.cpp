@@ -1,4 +1,5 @@
 // gait figures FILE|--builtin --out DIR [--no-foot-repair]
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -19,20 +20,47 @@ void add_figures(CLI::App& app, int* exit_code) {
       ->required();
   cmd->add_flag("--no-foot-repair", *no_repair, "skip foot_repair.png");
   cmd->callback([opts, out, no_repair, exit_code] {
+    if (const std::string e = opts->check(false); !e.empty()) {
+      *exit_code = usage_error(e, "figures");
+      return;
+    }
+    FigureOptions fo;
+    fo.foot_repair = !*no_repair;
+    Outputs outputs;
+    outputs.add_input(opts->file);
+    std::vector<std::string> paths;
+    Status st = outputs.add_folder(*out, "--out");
+    for (const std::string& name : figure_names(fo)) {
+      if (!st.ok()) break;
+      paths.push_back((std::filesystem::path(*out) / (name + ".png")).string());
+      st = outputs.add_file(paths.back(), ".png", "--out");
+    }
+    if (!st.ok()) {
+      *exit_code = fail(st);
+      return;
+    }
     Result<LoadedSource> src = load_source(*opts);
     if (!src.ok()) {
       *exit_code = fail(src.status());
       return;
     }
-    FigureOptions fo;
     fo.label = src->character.name + " (" + src->character.clip_name + ")";
-    fo.foot_repair = !*no_repair;
-    std::vector<std::string> written;
-    if (Status st = write_figures(src->analysis.cycle, fo, *out, &written); !st.ok()) {
+    Result<Figures> figs = render_figures(src->analysis.cycle, fo);
+    if (!figs.ok()) {
+      *exit_code = fail(figs.status());
+      return;
+    }
+    const std::vector<const FigureImage*> images = figs->images();
+    for (size_t i = 0; i < images.size() && i < paths.size() && st.ok(); ++i) {
+      Result<std::vector<uint8_t>> png = encode_figure_png(*images[i]);
+      st = png.ok() ? outputs.stage(paths[i], *png) : png.status();
+    }
+    if (st.ok()) st = outputs.commit();
+    if (!st.ok()) {
       *exit_code = fail(st);
       return;
     }
-    for (const std::string& w : written) std::cout << "wrote " << w << "\n";
+    for (const std::string& w : paths) std::cout << "wrote " << w << "\n";
   });
 }
 

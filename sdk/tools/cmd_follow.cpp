@@ -1,6 +1,7 @@
 // gait follow ASSET|FILE|--builtin --path PATH.json [--report REPORT.json] [--export MOTION.glb]
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -12,21 +13,52 @@
 
 namespace gait::cli {
 
+namespace {
+
+// What --export records at most (s of motion): 36,000 frames at 60 Hz, some
+// 40 MB of poses for a 30-joint skeleton.
+constexpr float kMaxExportSeconds = 600.0f;
+
+float path_length_from_origin(const PathSpec& p) {
+  float l = 0.0f;
+  Vec2 at(0.0f);
+  for (const Vec2& w : p.waypoints) {
+    l += glm::length(w - at);
+    at = w;
+  }
+  return l;
+}
+
+// The fastest straight walk among the samples the index holds (m/s): body
+// facing the path, no turn, no sidestep; 0 when there is none.
+float fastest_straight_walk(const ParamIndex& index) {
+  float fastest = 0.0f;
+  for (int i = 0; i < index.size(); ++i) {
+    const Outcome& o = index.asset().samples()[static_cast<size_t>(index.sample_of(i))].outcome;
+    if (std::abs(o.turn_rate) <= 0.05f && std::abs(o.facing_offset) <= 0.05f &&
+        std::abs(o.speed_across) <= 0.05f)
+      fastest = std::max(fastest, o.speed_along);
+  }
+  return fastest;
+}
+
+}  // namespace
+
 Result<std::shared_ptr<const MotionAsset>> load_or_bake(const SourceOptions& src,
                                                         const BakeCliOptions& bake_opts,
                                                         std::optional<Character>* character) {
-  if (!src.file.empty() && std::filesystem::path(src.file).extension() == ".gait")
-    return load_motion_asset(src.file);
+  if (src.is_gait_asset()) return load_motion_asset(src.file);
   Result<LoadedSource> loaded = load_source(src);
   if (!loaded.ok()) return loaded.status();
-  Result<BakeOutput> b = run_bake(loaded->analysis, bake_opts, "", "", true);
+  Result<BakeOutput> b = run_bake(loaded->analysis, bake_opts, true);
   if (!b.ok()) return b.status();
   if (character) *character = std::move(loaded->character);
   return b->result.asset;
 }
 
-Status export_follow_motion(const MotionAsset& asset, const std::optional<Character>& source,
-                            const FollowRecord& rec, const std::string& path) {
+Result<std::vector<uint8_t>> encode_follow_motion(const MotionAsset& asset,
+                                                  const std::optional<Character>& source,
+                                                  const FollowRecord& rec) {
   const Cycle& c = asset.cycle();
   Character out;
   out.name = "gait_follow";
@@ -37,7 +69,7 @@ Status export_follow_motion(const MotionAsset& asset, const std::optional<Charac
     out.mesh = source->mesh;
   const int j = c.joint_count();
   const int frames = static_cast<int>(rec.root.size());
-  if (frames == 0) return {StatusCode::kInvalidArgument, "nothing was recorded to export"};
+  if (frames == 0) return Status{StatusCode::kInvalidArgument, "nothing was recorded to export"};
   out.clip.fps = 1.0f / rec.dt;
   out.clip.frame_count = frames;
   out.clip.joint_count = j;
@@ -49,7 +81,7 @@ Status export_follow_motion(const MotionAsset& asset, const std::optional<Charac
       if (c.skeleton.parents[k] == kNoJoint)
         out.clip.locals[static_cast<size_t>(f) * j + k] =
             rec.root[f] * out.clip.locals[static_cast<size_t>(f) * j + k];
-  return export_glb(out, path);
+  return encode_glb(out);
 }
 
 void add_follow(CLI::App& app, int* exit_code) {
@@ -60,16 +92,50 @@ void add_follow(CLI::App& app, int* exit_code) {
   auto report = std::make_shared<std::string>();
   auto exp = std::make_shared<std::string>();
   auto min_quality = std::make_shared<float>(0.5f);
+  auto max_time = std::make_shared<float>(0.0f);
   opts->add_to(cmd);
   cmd->add_option("--path", *path, "path JSON: {\"waypoints\": [[x, z], ...], \"speed\": m/s, \"facing\": null|rad}")
       ->required();
   cmd->add_option("--report", *report, "write the report JSON here");
-  cmd->add_option("--export", *exp, "write the synthesized motion as .glb");
-  cmd->add_option("--min-quality", *min_quality, "minimum quality of the deformations used");
+  cmd->add_option("--export", *exp,
+                  "write the synthesized motion as .glb (at most " +
+                      std::to_string(static_cast<int>(kMaxExportSeconds)) + " s of it)");
+  cmd->add_option("--min-quality", *min_quality, "minimum quality of the deformations used")
+      ->check(number_in(0.0, 1.0));
+  cmd->add_option("--max-time", *max_time,
+                  "simulated seconds before giving up (default: 3 x length / speed + 8, at most " +
+                      std::to_string(static_cast<int>(kMaxFollowTime)) + ")")
+      ->check(number_in(0.0, kMaxFollowTime, /*open_low=*/true));
   cmd->callback([=] {
+    for (const std::string& e : {opts->check(true), bopts->check()})
+      if (!e.empty()) {
+        *exit_code = usage_error(e, "follow");
+        return;
+      }
+    Outputs outputs;
+    outputs.add_input(opts->file);
+    outputs.add_input(*path);
+    Status declared = Status::Ok();
+    if (!report->empty()) declared = outputs.add_file(*report, ".json", "--report");
+    if (declared.ok() && !exp->empty()) declared = outputs.add_file(*exp, ".glb", "--export");
+    if (!declared.ok()) {
+      *exit_code = fail(declared);
+      return;
+    }
     Result<PathSpec> spec = load_path_json(*path);
     if (!spec.ok()) {
       *exit_code = fail(spec.status());
+      return;
+    }
+    // --export keeps every tick's pose: bounded before any work.
+    const float length = path_length_from_origin(*spec);
+    if (!exp->empty() && length / spec->speed > kMaxExportSeconds) {
+      char msg[320];
+      std::snprintf(msg, sizeof msg,
+                    "--export %s: the walk takes about %.0f s (%.0f m at %g m/s); --export records "
+                    "at most %.0f s of motion: shorten the path or leave --export out",
+                    exp->c_str(), length / spec->speed, length, spec->speed, kMaxExportSeconds);
+      *exit_code = fail({StatusCode::kOutOfRange, msg});
       return;
     }
     std::optional<Character> character;
@@ -85,10 +151,19 @@ void add_follow(CLI::App& app, int* exit_code) {
       *exit_code = fail(index.status());
       return;
     }
+    if (const float fastest = fastest_straight_walk(**index);
+        fastest > 0.0f && spec->speed > fastest * 1.001f)
+      std::fprintf(stderr,
+                   "gait: note: %s: \"speed\" %g m/s is more than this asset walks straight (%.2f "
+                   "m/s at --min-quality %g): the character walks at most that fast\n",
+                   path->c_str(), spec->speed, fastest, *min_quality);
     FollowOptions fo;
+    fo.max_time = *max_time;
     fo.record = !exp->empty();
+    fo.record_max_time = kMaxExportSeconds;
     Result<FollowResult> g = simulate_follow(*index, *spec, fo);
     FollowOptions bo;
+    bo.max_time = *max_time;
     bo.controller.mode = ControllerMode::kBaselineB0;
     Result<FollowResult> b0 = simulate_follow(*index, *spec, bo);
     bo.controller.mode = ControllerMode::kBaselineB1;
@@ -98,21 +173,21 @@ void add_follow(CLI::App& app, int* exit_code) {
         *exit_code = fail(r->status());
         return;
       }
-    const std::string json =
-        follow_report_json(g->measures, &b0->measures, &b1->measures);
-    if (!report->empty()) {
-      std::ofstream f(*report);
-      f << json << "\n";
-      if (!f) {
-        *exit_code = fail({StatusCode::kIoError, *report + ": cannot write the report"});
-        return;
-      }
+    const std::string json = follow_report_json(g->measures, &b0->measures, &b1->measures);
+    Status st = Status::Ok();
+    if (!report->empty()) st = outputs.stage(*report, json + "\n");
+    if (st.ok() && !exp->empty()) {
+      Result<std::vector<uint8_t>> glb = encode_follow_motion(**asset, character, g->record);
+      st = glb.ok() ? outputs.stage(*exp, *glb) : glb.status();
+      if (st.ok() && g->record.truncated)
+        std::fprintf(stderr,
+                     "gait: note: --export %s holds the first %.0f s of a %.0f s walk\n",
+                     exp->c_str(), kMaxExportSeconds, g->measures.time_s);
     }
-    if (!exp->empty()) {
-      if (Status st = export_follow_motion(**asset, character, g->record, *exp); !st.ok()) {
-        *exit_code = fail(st);
-        return;
-      }
+    if (st.ok()) st = outputs.commit();
+    if (!st.ok()) {
+      *exit_code = fail(st);
+      return;
     }
     std::cout << json << "\n";
   });

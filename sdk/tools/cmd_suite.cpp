@@ -1,6 +1,5 @@
 // gait suite [FILE|--builtin] [--markdown OUT.md] [--json OUT.json]
 // The automated path-following scenarios, with baselines B0 and B1.
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -31,8 +30,22 @@ void add_suite(CLI::App& app, int* exit_code) {
   opts->add_to(cmd);
   cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
   cmd->add_option("--json", *json_out, "write every measure (JSON) here");
-  cmd->add_option("--random", *randoms, "how many random click sequences");
+  cmd->add_option("--random", *randoms, "how many random click sequences")
+      ->check(integer_in(0, 1000));
   cmd->callback([=] {
+    if (const std::string e = opts->check(true); !e.empty()) {
+      *exit_code = usage_error(e, "suite");
+      return;
+    }
+    Outputs outputs;
+    outputs.add_input(opts->file);
+    Status declared = Status::Ok();
+    if (!md->empty()) declared = outputs.add_file(*md, ".md", "--markdown");
+    if (declared.ok() && !json_out->empty()) declared = outputs.add_file(*json_out, ".json", "--json");
+    if (!declared.ok()) {
+      *exit_code = fail(declared);
+      return;
+    }
     std::optional<Character> character;
     Result<std::shared_ptr<const MotionAsset>> asset = load_or_bake(*opts, *bopts, &character);
     if (!asset.ok()) {
@@ -80,10 +93,16 @@ void add_suite(CLI::App& app, int* exit_code) {
       }
       all.push_back(row);
     }
+    Status st = Status::Ok();
+    if (!md->empty()) st = outputs.stage(*md, table.str());
+    if (st.ok() && !json_out->empty()) st = outputs.stage(*json_out, all.dump(2) + "\n");
+    if (st.ok()) st = outputs.commit();
+    if (!st.ok()) {
+      *exit_code = fail(st);
+      return;
+    }
     std::cout << table.str();
     std::cout << failed << " Gait scenarios did not arrive\n";
-    if (!md->empty()) std::ofstream(*md) << table.str();
-    if (!json_out->empty()) std::ofstream(*json_out) << all.dump(2) << "\n";
   });
 }
 
