@@ -89,8 +89,11 @@ typedef enum gait_result {
   GAIT_RESULT_INVALID_ARGUMENT = 1, /* NULL handle or pointer, bad struct_size, non-finite number */
   GAIT_RESULT_NOT_FOUND = 2,        /* no such file, joint or clip; no sample qualifies */
   GAIT_RESULT_PARSE_ERROR = 3,      /* malformed glTF/BVH (the message says where) */
-  GAIT_RESULT_UNSUPPORTED = 4,      /* unknown file type, newer asset format version */
-  GAIT_RESULT_IO_ERROR = 5,         /* the OS refused a read or write */
+  GAIT_RESULT_UNSUPPORTED = 4,      /* unknown file type, newer asset format version, a clip
+                                       that is not a walk, an IK rig, a glTF uri outside
+                                       the glTF's folder */
+  GAIT_RESULT_IO_ERROR = 5,         /* the OS refused a read or write; a folder or device
+                                       where a file belongs */
   GAIT_RESULT_CORRUPT = 6,          /* a .gait file failed its tag, size, hash or content checks */
   GAIT_RESULT_OUT_OF_RANGE = 7,     /* a number outside its documented limits */
   GAIT_RESULT_BUFFER_TOO_SMALL = 8, /* capacity < needed; the needed count was written */
@@ -211,7 +214,9 @@ typedef struct gait_param_box {
   int32_t refine_levels;
 } gait_param_box;
 
-/* Options of the search index over the asset's samples. Zero = default. */
+/* Options of the search index over the asset's samples. Zero = default. A
+ * non-finite value is INVALID_ARGUMENT; a finite one outside its limits is
+ * OUT_OF_RANGE. */
 typedef struct gait_index_options {
   /* The paper's controllable quality: samples below it are never used, nor
    * are discarded ones. (0, 1]; 0 = the default 0.5. */
@@ -279,17 +284,20 @@ typedef struct gait_asset_bake_desc {
   /* A .gltf/.glb or .bvh file (UTF-8); NULL or "" = the built-in walker. */
   const char* source_path;
   /* glTF animation name; NULL or "" = the one named Walking or Walk, else the
-   * first. */
+   * first. Only for a .gltf/.glb source: INVALID_ARGUMENT for a BVH or the
+   * built-in walker, which have one clip. */
   const char* clip_name;
-  /* BVH metres per file unit; 0 = detected from the leg length. */
+  /* BVH metres per file unit; 0 = detected from the leg length. Used for a
+   * BVH source only (glTF is in metres; the walker is built in metres). */
   float bvh_scale;
-  gait_up_axis bvh_up;
+  gait_up_axis bvh_up; /* BVH only, like bvh_scale */
   /* Leg joints when the names are not detected, in the form
    * "hips=H,left=UPPER:LOWER:FOOT[:TOE],right=UPPER:LOWER:FOOT[:TOE]" (any
    * part may be left out); NULL or "" = detect. */
   const char* legs;
   gait_param_box box;
-  /* Worker threads of the bake; 0 = every hardware thread. */
+  /* Worker threads of the bake; 0 = every hardware thread; at most 4 x the
+   * hardware threads. */
   int32_t threads;
   gait_progress_func progress; /* optional */
   void* progress_user_data;
@@ -304,19 +312,26 @@ typedef struct gait_asset_bake_desc {
  * data, one allocator hook NULL); NOT_FOUND (no such file, or no sample
  * qualifies); IO_ERROR; CORRUPT (bad tag, size, hash or content; the message
  * gives the byte offset and field); UNSUPPORTED (a newer format version);
- * OUT_OF_RANGE (an index option); OUT_OF_MEMORY. *out is set only on OK. */
+ * OUT_OF_RANGE (a finite index option outside its limits; a non-finite one
+ * is INVALID_ARGUMENT); OUT_OF_MEMORY. *out is set only on OK. */
 GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asset** out,
                                      gait_error* err);
 
 /* Imports desc->source_path (or the built-in walker), detects the legs,
  * analyses the cycle, bakes the box on desc->threads threads and builds the
  * index. Seconds to minutes: the default box has 74100 samples; a 9x9x5x3 box
- * takes well under a second on two cores. Errors: as gait_asset_load(), plus
- * NOT_FOUND (missing file or clip, unmappable legs), PARSE_ERROR (a
- * malformed glTF/BVH file or legs spec), UNSUPPORTED (file type),
- * INVALID_ARGUMENT (a box axis, cadence.min <= 0, threads < 0,
- * bvh_scale < 0, an unknown bvh_up), OUT_OF_RANGE (refine_levels > 8, an
- * index option). */
+ * takes well under a second on two cores. A glTF's external buffers and
+ * images are read from its own folder (and below) only. Errors: as
+ * gait_asset_load(), plus NOT_FOUND (missing file or clip, unmappable legs,
+ * no sample valid), PARSE_ERROR (a malformed glTF/BVH file or legs spec),
+ * UNSUPPORTED (file type; a clip that is not a walk, e.g. a cycle longer
+ * than 5 s; an IK rig whose feet are not under the legs; a glTF uri that is
+ * absolute, has '..' or leads outside the glTF's folder), IO_ERROR (the
+ * source is a folder or cannot be read), INVALID_ARGUMENT (a box axis,
+ * cadence.min <= 0, threads < 0, bvh_scale < 0, an unknown bvh_up,
+ * clip_name with a source that is not glTF, a non-finite index option),
+ * OUT_OF_RANGE (refine_levels > 8, threads > 4 x the hardware threads, a
+ * value out of range in a BVH file, a finite index option out of range). */
 GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asset** out,
                                      gait_error* err);
 
@@ -325,8 +340,11 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
  * this call. NULL is a no-op. Always GAIT_RESULT_OK. */
 GAIT_API gait_result gait_asset_destroy(gait_asset* asset);
 
-/* Writes the asset as a .gait file, replacing `path` only by a complete file.
- * Errors: INVALID_ARGUMENT (NULL), IO_ERROR. */
+/* Writes the asset as a .gait file: into a fresh temporary file beside
+ * `path` (mkstemp), renamed onto it only when complete; a symbolic link is
+ * written through to its file. Errors: INVALID_ARGUMENT (NULL, ""), IO_ERROR
+ * (`path` is a folder, device, FIFO or socket, its folder is missing, or the
+ * OS refuses the write; nothing existing is changed). */
 GAIT_API gait_result gait_asset_save(const gait_asset* asset, const char* path, gait_error* err);
 
 typedef struct gait_asset_info {
@@ -485,8 +503,9 @@ typedef enum gait_controller_mode {
   GAIT_CONTROLLER_MODE_FORCE_32 = 0x7fffffff
 } gait_controller_mode;
 
-/* Every float: 0 = the default given; otherwise finite and > 0 (max_speed
- * >= 0). */
+/* Every setting float: 0 = the default given; otherwise finite and > 0
+ * (max_speed >= 0). start_position and start_heading are any finite values
+ * (0 is the origin facing +Z). */
 typedef struct gait_controller_desc {
   uint32_t struct_size;     /* 0 or sizeof(gait_controller_desc) */
   const gait_asset* asset;  /* required; the controller keeps it alive */
@@ -496,8 +515,8 @@ typedef struct gait_controller_desc {
   float max_turn_rate;      /* rad/s; 2.5 */
   float smoothing_time;     /* s the parameters take to approach their target; 0.12 */
   float stand_speed;        /* below this desired speed (m/s) it stops; 0.05 */
-  float max_substep;        /* longer ticks are split (s); 1/60 */
-  float max_tick;           /* longer ticks are clamped (s, logged); 0.5 */
+  float max_substep;        /* longer ticks are split (s, 0.001..1); 1/60 */
+  float max_tick;           /* longer ticks are clamped (s, logged; at most 10); 0.5 */
   float requery_interval;   /* s between index queries at a steady command; 0.1 */
   /* Rate limits: stride per s (3), turn rad per cycle per s (8), facing rad
    * per s (4), cadence per s (1.5). */
@@ -514,7 +533,8 @@ typedef struct gait_controller_desc {
 } gait_controller_desc;
 
 /* Errors: INVALID_ARGUMENT (NULL desc/out/asset, bad struct_size, a
- * negative or non-finite setting), OUT_OF_MEMORY. */
+ * negative or non-finite setting, max_substep outside 0.001..1 s, max_tick
+ * above 10 s, a non-finite start), OUT_OF_MEMORY. */
 GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
                                             gait_controller** out, gait_error* err);
 

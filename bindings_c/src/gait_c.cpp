@@ -24,6 +24,7 @@
 #include "gait/core/math.h"
 #include "gait/core/status.h"
 #include "gait/offline/asset_writer.h"
+#include "gait/offline/output_file.h"
 #include "gait/offline/bake.h"
 #include "gait/offline/cycle_analysis.h"
 #include "gait/offline/import.h"
@@ -287,7 +288,13 @@ gait::ParamAxis from_c(const gait_param_axis& a, const gait::ParamAxis& fallback
 gait_result index_options(const Call& call, const gait_index_options& in, const char* field,
                           gait::ParamIndexOptions* out, gait_index_options* filled) {
   gait::ParamIndexOptions o;
+  // A non-finite number is INVALID_ARGUMENT, a finite one outside its
+  // limits OUT_OF_RANGE (gait.h, gait_result).
   if (in.min_quality != 0.0f) {
+    if (!finite(in.min_quality))
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       std::string(field) + ".min_quality must be a finite number in (0, 1], got " +
+                           num(in.min_quality));
     if (!(in.min_quality > 0.0f && in.min_quality <= 1.0f))
       return call.fail(GAIT_RESULT_OUT_OF_RANGE, std::string(field) +
                                                      ".min_quality must be in (0, 1] (0 = 0.5), got " +
@@ -305,14 +312,14 @@ gait_result index_options(const Call& call, const gait_index_options& in, const 
   }
   if (in.quality_weight != 0.0f) {
     if (!finite(in.quality_weight))
-      return call.fail(GAIT_RESULT_OUT_OF_RANGE,
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        std::string(field) + ".quality_weight must be finite, got " +
                            num(in.quality_weight));
     o.quality_weight = std::max(0.0f, in.quality_weight);
   }
   if (in.stride_weight != 0.0f) {
     if (!finite(in.stride_weight))
-      return call.fail(GAIT_RESULT_OUT_OF_RANGE,
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        std::string(field) + ".stride_weight must be finite, got " +
                            num(in.stride_weight));
     o.stride_weight = std::max(0.0f, in.stride_weight);
@@ -573,6 +580,16 @@ GAIT_API gait_result gait_asset_bake(const gait_asset_bake_desc* desc, gait_asse
     // 1. Import.
     gait::Character character;
     const bool builtin = !desc->source_path || !desc->source_path[0];
+    if (desc->clip_name && desc->clip_name[0]) {
+      const std::string ext = gait::lower_extension(builtin ? "" : desc->source_path);
+      if (ext != ".gltf" && ext != ".glb")
+        return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                         std::string("gait_asset_bake_desc.clip_name '") + desc->clip_name +
+                             "' chooses a glTF animation, but " +
+                             (builtin ? std::string("the built-in walker has one clip")
+                                      : std::string(desc->source_path) +
+                                            " is not a glTF file (a BVH holds one clip)"));
+    }
     if (builtin) {
       character = gait::builtin_character();
     } else {
@@ -640,6 +657,7 @@ GAIT_API gait_result gait_asset_save(const gait_asset* asset, const char* path, 
     GAIT_C_TRY(require(call, asset, "asset"));
     call.logger = &asset->logger;
     GAIT_C_TRY(require(call, path, "path"));
+    if (!path[0]) return call.fail(GAIT_RESULT_INVALID_ARGUMENT, "path is empty");
     const Status s = gait::write_motion_asset(asset->index->asset(), path);
     if (!s.ok()) return call.fail(s);
     return call.ok();

@@ -7,6 +7,9 @@
  * The assertions are on documented behaviour, not on a particular walker:
  * the envelope queries are checked against a brute-force evaluation of
  * their documented definition over gait_asset_get_samples(). */
+/* mkfifo, mkdir and stat are POSIX: asked for before any header. */
+#define _POSIX_C_SOURCE 200809L
+
 #include "gait.h" /* first: the header compiles on its own */
 
 #include <math.h>
@@ -14,6 +17,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include "c_test_support.h"
 
@@ -409,16 +414,16 @@ static void test_bake_errors(void) {
   d.index.min_quality = 1.5f;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality 1.5");
   d.index.min_quality = (float)NAN;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality NaN");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "min_quality NaN");
   small_walker_bake_desc(&d);
   d.index.neighbours = 65;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "neighbours 65");
   small_walker_bake_desc(&d);
   d.index.quality_weight = (float)INFINITY;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "quality_weight inf");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "quality_weight inf");
   small_walker_bake_desc(&d);
   d.index.stride_weight = (float)NAN;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "stride_weight NaN");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "stride_weight NaN");
 
   /* Files. */
   small_walker_bake_desc(&d);
@@ -1790,12 +1795,178 @@ static void test_real_clips(void) {
   }
 }
 
-/* ---- main ---------------------------------------------------------------------- */
 
 typedef struct named_test {
   const char* name;
   void (*run)(void);
 } named_test;
+
+/* ---- the header's word, row by row ------------------------------------------ */
+
+/* A bake failure with a message containing `part` (and, when `absent` is not
+ * NULL, not containing it). */
+static void expect_bake_message(gait_result expected, const gait_asset_bake_desc* d,
+                                const char* part, const char* absent, int line) {
+  gait_asset* a = (gait_asset*)kSentinel;
+  test_error e;
+  gait_result r;
+  test_error_init(&e);
+  r = gait_asset_bake(d, &a, &e.err);
+  ++g_checks;
+  if (r != expected || a != (gait_asset*)kSentinel || !strstr(e.text, part) ||
+      (absent && strstr(e.text, absent))) {
+    ++g_failures;
+    fprintf(stderr, "%s:%d: bake returned %s '%s', expected %s with '%s'%s%s\n", __FILE__, line,
+            gait_result_string(r), e.text, gait_result_string(expected), part,
+            absent ? " and without " : "", absent ? absent : "");
+  }
+}
+#define EXPECT_BAKE_MESSAGE(expected, desc, part, absent) \
+  expect_bake_message(expected, desc, part, absent, __LINE__)
+
+static void test_header_rows(void) {
+  char path[512], other[512], dir[512];
+  gait_asset_bake_desc d;
+  gait_asset_load_desc ld;
+  gait_controller_desc cd;
+  gait_controller* c = NULL;
+  gait_asset* a = (gait_asset*)kSentinel;
+  struct stat st;
+  test_error e;
+  long n;
+  unsigned char* bytes;
+  test_error_init(&e);
+
+  /* gait_asset_save: "" is INVALID_ARGUMENT and says so. */
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_save(g_walker, "", &e.err));
+  CHECK(strcmp(e.text, "gait_asset_save: path is empty") == 0);
+  /* A FIFO (like a device) is refused with IO_ERROR and stays what it was. */
+  tmp_path(path, sizeof path, "rows_fifo.gait");
+  remove(path);
+  CHECK(mkfifo(path, 0600) == 0);
+  CHECK_RESULT(GAIT_RESULT_IO_ERROR, gait_asset_save(g_walker, path, &e.err));
+  CHECK(stat(path, &st) == 0 && S_ISFIFO(st.st_mode));
+  remove(path);
+  /* A folder too; and a user's own "<name>.tmp" beside the target is never
+   * touched (the temporary file is a fresh mkstemp name). */
+  CHECK_RESULT(GAIT_RESULT_IO_ERROR, gait_asset_save(g_walker, GAIT_C_TEST_TMP, &e.err));
+  tmp_path(path, sizeof path, "rows_keep.gait");
+  tmp_path(other, sizeof other, "rows_keep.gait.tmp");
+  CHECK(write_file(other, "mine", 4));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_save(g_walker, path, &e.err));
+  bytes = read_file(other, &n);
+  CHECK(bytes && n == 4 && memcmp(bytes, "mine", 4) == 0);
+  free(bytes);
+
+  /* Index options: a non-finite number is INVALID_ARGUMENT (the result's
+   * definition), a finite one out of range OUT_OF_RANGE. */
+  memset(&ld, 0, sizeof ld);
+  ld.path = path;
+  ld.index.min_quality = (float)NAN;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(&ld, &a, &e.err));
+  ld.index.min_quality = 1.5f;
+  CHECK_RESULT(GAIT_RESULT_OUT_OF_RANGE, gait_asset_load(&ld, &a, &e.err));
+  ld.index.min_quality = 0.0f;
+  ld.index.quality_weight = (float)INFINITY;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(&ld, &a, &e.err));
+  CHECK(a == (gait_asset*)kSentinel);
+
+  /* A folder as the bake source is IO_ERROR (as documented), also one whose
+   * name ends in .glb. */
+  small_walker_bake_desc(&d);
+  d.source_path = GAIT_C_TEST_TMP;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_IO_ERROR, &d, "is a folder", NULL);
+  tmp_path(dir, sizeof dir, "rows_folder.glb");
+  mkdir(dir, 0700);
+  d.source_path = dir;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_IO_ERROR, &d, "is a folder", NULL);
+
+  /* clip_name is refused where there is no choice of clip. */
+  small_walker_bake_desc(&d);
+  d.clip_name = "Walk";
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_INVALID_ARGUMENT, &d, "the built-in walker has one clip", NULL);
+  tmp_path(path, sizeof path, "rows_clip.bvh");
+  CHECK(write_file(path, "HIERARCHY\n", 10));
+  d.source_path = path;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_INVALID_ARGUMENT, &d, "is not a glTF file", NULL);
+
+  /* A glTF whose buffer lies outside its folder: UNSUPPORTED, naming the uri
+   * and telling nothing of the file (4,321 bytes) it points at. */
+  {
+    static const char kDoc[] =
+        "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [0]}],"
+        " \"nodes\": [{\"name\": \"root\"}], \"skins\": [{\"joints\": [0]}],"
+        " \"buffers\": [{\"byteLength\": 8, \"uri\": \"../rows_secret.bin\"}]}";
+    char secret[4321];
+    memset(secret, 'S', sizeof secret);
+    tmp_path(path, sizeof path, "rows_secret.bin");
+    CHECK(write_file(path, secret, sizeof secret));
+    tmp_path(dir, sizeof dir, "rows_model");
+    mkdir(dir, 0700);
+    tmp_path(path, sizeof path, "rows_model/m.gltf");
+    CHECK(write_file(path, kDoc, sizeof kDoc - 1));
+    small_walker_bake_desc(&d);
+    d.source_path = path;
+    EXPECT_BAKE_MESSAGE(GAIT_RESULT_UNSUPPORTED, &d,
+                        "buffers[0].uri '../rows_secret.bin' is refused: it has a '..' segment",
+                        "4321");
+  }
+
+  /* A clip that is not a walk (the CMU walk with a Frame Time of 2 s, a
+   * 266 s cycle): UNSUPPORTED, with what was measured. */
+  if (have_data("bvh/cmu_02_01_walk.bvh", other, sizeof other)) {
+    char* text = (char*)read_file(other, &n);
+    char* at = text ? strstr(text, "Frame Time:") : NULL;
+    char* end = at ? strchr(at, '\n') : NULL;
+    CHECK(end != NULL);
+    if (end) {
+      FILE* f;
+      tmp_path(path, sizeof path, "rows_slow.bvh");
+      f = fopen(path, "wb");
+      CHECK(f != NULL);
+      if (f) {
+        fwrite(text, 1, (size_t)(at - text), f);
+        fputs("Frame Time: 2", f);
+        fwrite(end, 1, (size_t)(n - (end - text)), f);
+        fclose(f);
+      }
+      small_walker_bake_desc(&d);
+      d.source_path = path;
+      EXPECT_BAKE_MESSAGE(GAIT_RESULT_UNSUPPORTED, &d, "not a walk: one cycle", NULL);
+    }
+    free(text);
+  }
+
+  /* The controller desc: a start position and heading may be negative;
+   * max_substep is 0.001..1 s and max_tick at most 10 s. */
+  memset(&cd, 0, sizeof cd);
+  cd.asset = g_walker;
+  cd.start_position.x = -3.0f;
+  cd.start_position.z = -2.0f;
+  cd.start_heading = -2.5f;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&cd, &c, &e.err));
+  if (c) {
+    gait_controller_state s = get_state(c);
+    CHECK(s.position.x == -3.0f && s.position.z == -2.0f);
+    CHECK(fabsf(wrap_angle(s.facing + 2.5f)) < 1e-4f);
+    gait_controller_destroy(c);
+    c = NULL;
+  }
+  memset(&cd, 0, sizeof cd);
+  cd.asset = g_walker;
+  cd.max_substep = 0.0005f;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_create(&cd, &c, &e.err));
+  cd.max_substep = 1.5f;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_create(&cd, &c, &e.err));
+  cd.max_substep = 1.0f;
+  cd.max_tick = 10.5f;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_create(&cd, &c, &e.err));
+  cd.max_tick = 10.0f;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&cd, &c, &e.err));
+  gait_controller_destroy(c);
+}
+
+/* ---- main ---------------------------------------------------------------------- */
 
 int main(void) {
   static const named_test tests[] = {
@@ -1822,6 +1993,7 @@ int main(void) {
       {"walk_walker", test_walk_walker},
       {"allocator_and_lifetime", test_allocator_and_lifetime},
       {"real_clips", test_real_clips},
+      {"header_rows", test_header_rows},
   };
   gait_asset_bake_desc d;
   test_error e;

@@ -16,7 +16,8 @@ struct ImportOptions {
 };
 
 // Chooses the importer by the file's extension (case-insensitive);
-// an unknown extension is kUnsupported, a missing file kNotFound.
+// an unknown extension is kUnsupported, a missing file kNotFound, a folder
+// (or a device, FIFO, socket) kIoError.
 Result<Character> import_character(const std::string& path,
                                    const ImportOptions& options = {});
 
