@@ -211,6 +211,7 @@ struct RawBvh {
   int frame_count = 0;
   double frame_time = 0.0;
   std::vector<float> values;  // frame_count x channel_count, file order
+  std::vector<int> frame_lines;  // line of each frame in the file
 };
 
 class Parser {
@@ -463,6 +464,7 @@ class Parser {
                          std::to_string(frames_line) + ") and then the end of file",
                      t.text);
       GAIT_RETURN_IF_ERROR(parse_frame_line(t, channels, &values));
+      out_->frame_lines.push_back(t.line);
       ++read;
     }
     if (read < frames)
@@ -719,6 +721,57 @@ float detect_bvh_scale(const Skeleton& raw) {
   return snap_to_unit(kFigureMetres / largest);
 }
 
+// Values that parse but no capture holds, refused here with the file, line
+// and joint (a root channel of 1e38 passed import and broke the bake):
+// positions and offsets farther than kMaxMetres once scaled, angles beyond
+// kMaxDegrees.
+constexpr double kMaxMetres = 10000.0;
+constexpr double kMaxDegrees = 1e6;
+
+Status check_values(const RawBvh& bvh, int first, int kept, float scale,
+                    const std::string& source) {
+  static const char* kChannel[] = {"Xposition", "Yposition", "Zposition",
+                                   "Xrotation", "Yrotation", "Zrotation"};
+  auto refuse = [&](int line, const std::string& joint, const std::string& what, double v,
+                    const std::string& why) {
+    char num[32];
+    std::snprintf(num, sizeof num, "%g", v);
+    return Status{StatusCode::kOutOfRange, source + ":" + std::to_string(line) + ": joint '" +
+                                               joint + "' " + what + " is " + num + ": " + why};
+  };
+  char why[160];
+  for (const RawJoint& j : bvh.joints)
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(j.offset[k] * scale) > kMaxMetres) {
+        std::snprintf(why, sizeof why,
+                      "%g m at %g m per file unit; Gait takes offsets within %g km",
+                      j.offset[k] * scale, scale, kMaxMetres / 1000.0);
+        return refuse(j.line, j.name.empty() ? "End Site" : j.name,
+                      std::string("OFFSET ") + "xyz"[k], j.offset[k], why);
+      }
+  for (int f = first; f < first + kept; ++f) {
+    const float* values = bvh.values.data() + static_cast<size_t>(f) * bvh.channel_count;
+    const int line = static_cast<size_t>(f) < bvh.frame_lines.size() ? bvh.frame_lines[f] : 0;
+    for (const RawJoint& j : bvh.joints)
+      for (size_t c = 0; c < j.channels.size(); ++c) {
+        const double v = values[j.first_channel + c];
+        const char* name = kChannel[static_cast<int>(j.channels[c])];
+        if (is_rotation(j.channels[c])) {
+          if (std::abs(v) > kMaxDegrees) {
+            std::snprintf(why, sizeof why, "Gait takes angles within %g degrees", kMaxDegrees);
+            return refuse(line, j.name, name, v, why);
+          }
+        } else if (std::abs(v * scale) > kMaxMetres) {
+          std::snprintf(why, sizeof why,
+                        "%g m at %g m per file unit; Gait takes positions within %g km", v * scale,
+                        scale, kMaxMetres / 1000.0);
+          return refuse(line, j.name, name, v, why);
+        }
+      }
+  }
+  return Status::Ok();
+}
+
 Result<Character> parse_bvh(std::string_view text, const std::string& source_name,
                             const BvhImportOptions& options) {
   if (options.scale < 0.0f || !std::isfinite(options.scale))
@@ -763,6 +816,7 @@ Result<Character> parse_bvh(std::string_view text, const std::string& source_nam
 
   const Skeleton raw = raw_skeleton(bvh);
   const float scale = options.scale > 0.0f ? options.scale : detect_bvh_scale(raw);
+  GAIT_RETURN_IF_ERROR(check_values(bvh, first, kept, scale, source_name));
   const bool z_up = options.up == UpAxis::kZ || (options.up == UpAxis::kAuto && looks_z_up(raw));
   const Quat basis = glm::angleAxis(-0.5f * kPi, Vec3(1, 0, 0));
   auto to_gait = [&](const Vec3& v) { return z_up ? z_up_to_y_up(v) : v; };
@@ -807,7 +861,7 @@ Result<Character> import_bvh(const std::string& path, const BvhImportOptions& op
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) return Status{StatusCode::kNotFound, path + ": no such BVH file"};
+  if (!fs::exists(status)) return Status{StatusCode::kNotFound, path + ": no such file"};
   if (fs::is_directory(status))
     return Status{StatusCode::kIoError, path + ": is a directory, not a BVH file"};
   const std::uintmax_t size = fs::file_size(path, ec);
