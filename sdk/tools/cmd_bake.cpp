@@ -1,4 +1,6 @@
 // gait bake FILE|--builtin -o OUT.gait [--maps DIR] [--json]
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -68,23 +70,51 @@ ParamBox BakeCliOptions::box() const {
 
 namespace {
 
-// The ranges that leave out the neutral deformation (turn 0, stride 1,
-// facing 0, cadence 1), which a walk cycle keeps valid by construction.
-std::string ranges_without_neutral(const ParamBox& b) {
-  std::string out;
-  auto add = [&](const char* name, const ParamAxis& a, float neutral, float unit, const char* u) {
-    if (neutral >= a.min && neutral <= a.max) return;
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%s%s %g %g%s (leaves out %g)", out.empty() ? "" : ", ", name,
-                  a.min / unit, a.max / unit, u, neutral / unit);
-    out += buf;
-  };
+// Why a bake of box `b` found no valid sample, and what to change: the
+// neutral deformation (turn 0, stride 1, facing 0, cadence 1) keeps a walk
+// cycle as it is and is valid unless the clip itself fails the limits, so
+// first the ranges that leave it out, then the grid axes that step over it.
+std::string zero_valid_advice(const ParamBox& b) {
   const float deg = kPi / 180.0f;
-  add("--turn-range", b.turn, 0.0f, deg, " deg");
-  add("--stride-range", b.stride, 1.0f, 1.0f, "");
-  add("--facing-range", b.facing, 0.0f, deg, " deg");
-  add("--cadence-range", b.cadence, 1.0f, 1.0f, "");
-  return out;
+  struct Axis {
+    const char* option;
+    const ParamAxis* axis;
+    float neutral, unit;
+    const char* suffix;
+    int grid_slot;
+  };
+  const Axis axes[] = {{"--turn-range", &b.turn, 0.0f, deg, " deg", 0},
+                       {"--stride-range", &b.stride, 1.0f, 1.0f, "", 1},
+                       {"--facing-range", &b.facing, 0.0f, deg, " deg", 2},
+                       {"--cadence-range", &b.cadence, 1.0f, 1.0f, "", 3}};
+  std::string widen, grid;
+  char buf[160];
+  for (const Axis& a : axes) {
+    const ParamAxis& x = *a.axis;
+    if (a.neutral < x.min || a.neutral > x.max) {
+      std::snprintf(buf, sizeof buf, "%s%s %g %g%s (leaves out %g)", widen.empty() ? "" : ", ",
+                    a.option, x.min / a.unit, x.max / a.unit, a.suffix, a.neutral / a.unit);
+      widen += buf;
+      continue;
+    }
+    bool hit = false;
+    for (int i = 0; i < x.count && !hit; ++i)
+      hit = std::abs(x.value(i) - a.neutral) <= 1e-4f * (1.0f + std::abs(x.max - x.min));
+    if (!hit) {
+      std::snprintf(buf, sizeof buf, "%s%s: %d points from %g to %g%s step over %g",
+                    grid.empty() ? "" : "; ", a.option + 2, x.count, x.min / a.unit,
+                    x.max / a.unit, a.suffix, a.neutral / a.unit);
+      grid += buf;
+    }
+  }
+  if (!widen.empty())
+    return "widen " + widen +
+           " to take in the clip's own motion (turn 0, stride 1, facing 0, cadence 1)";
+  if (!grid.empty())
+    return "the grid never samples the clip's own motion (turn 0, stride 1, facing 0, cadence "
+           "1): " + grid + "; change --grid so a point lands there";
+  return "even the clip's own motion fails the quality limits: check the leg map (--legs) and "
+         "that the clip is a clean walk cycle (gait analyze)";
 }
 
 }  // namespace
@@ -109,13 +139,7 @@ Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions&
         std::to_string(s.discarded[static_cast<int>(DiscardReason::kContinuity)]) +
         ", collision " + std::to_string(s.discarded[static_cast<int>(DiscardReason::kCollision)]) +
         " discarded); ";
-    const std::string excluded = ranges_without_neutral(bo.box);
-    if (!excluded.empty())
-      why += "widen " + excluded + " to take in the clip's own motion (turn 0, stride 1, facing 0, "
-             "cadence 1)";
-    else
-      why += "even the clip's own motion fails the quality limits: check the leg map (--legs) "
-             "and that the clip is a clean walk cycle (gait analyze)";
+    why += zero_valid_advice(bo.box);
     return Status{StatusCode::kUnsupported, why};
   }
   const MotionAsset& a = *out.result.asset;
