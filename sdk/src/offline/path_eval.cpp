@@ -161,8 +161,9 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       o.max_time > 0.0f ? o.max_time : default_follow_time(m.path_length_m, spec.speed);
   // Time is counted in ticks (a float clock stops advancing at 2^19 s of
   // 1/60 s ticks and runs short well before).
-  const auto max_ticks = static_cast<int64_t>(std::ceil(max_time / o.dt - 1e-9));
-  const auto record_ticks = static_cast<int64_t>(std::floor(o.record_max_time / o.dt + 1e-9));
+  // (A thousandth of a tick of slack: 1/60 s is not exact in float.)
+  const auto max_ticks = static_cast<int64_t>(std::ceil(max_time / o.dt - 1e-3));
+  const auto record_ticks = static_cast<int64_t>(std::floor(o.record_max_time / o.dt + 1e-3));
   PolylineDistance path_distance(reference);
 
   // Reference heights of the contact points: their lowest in the cycle.
