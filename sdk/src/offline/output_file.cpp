@@ -74,13 +74,20 @@ Result<std::string> check_output_file(const std::string& path, std::string_view 
     return Status{StatusCode::kInvalidArgument,
                   path + ": expected a " + std::string(extension) + " file name"};
   // A symbolic link is written through: the file it leads to is the target.
+  // (weakly_canonical alone does not follow a link to a file not made yet.)
   std::string target = path;
   struct stat lst;
-  if (lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
+  for (int hops = 0; lstat(target.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode); ++hops) {
     std::error_code ec;
-    const fs::path real = fs::weakly_canonical(path, ec);
-    if (ec) return io_error(path, "cannot follow the symbolic link: " + ec.message());
-    target = real.string();
+    const fs::path to = fs::read_symlink(target, ec);
+    if (ec || hops >= 40)
+      return io_error(path, "cannot follow the symbolic link" + (ec ? ": " + ec.message() : ""));
+    target = (to.is_absolute() ? to : fs::path(target).parent_path() / to).string();
+  }
+  if (target != path) {
+    std::error_code ec;
+    const fs::path real = fs::weakly_canonical(target, ec);
+    if (!ec) target = real.string();
   }
   struct stat st;
   if (stat(target.c_str(), &st) == 0) {
