@@ -63,14 +63,16 @@ void add_demo(CLI::App& app, int* exit_code) {
   auto out = std::make_shared<std::string>("gait_demo_out");
   auto force = std::make_shared<bool>(false);
   opts->add_to(cmd);
+  bopts->add_to(cmd);
   cmd->add_option("--out", *out, "output folder (created)");
   cmd->add_flag("--force", *force, "replace the files of an earlier demo in --out");
   cmd->callback([=] {
     namespace fs = std::filesystem;
-    if (const std::string e = opts->check(false); !e.empty()) {
-      *exit_code = usage_error(e, "demo");
-      return;
-    }
+    for (const std::string& e : {opts->check(false), bopts->check()})
+      if (!e.empty()) {
+        *exit_code = usage_error(e, "demo");
+        return;
+      }
     auto run = [&]() -> Status {
       const fs::path dir(*out);
       auto in_dir = [&](const std::string& name) { return (dir / name).string(); };
