@@ -60,5 +60,14 @@ if(GAIT_BUILD_TESTS)
     target_link_libraries(walk_to_click_script_test PRIVATE walk_to_click_script GTest::gtest_main)
     add_test(NAME walk_to_click_script COMMAND walk_to_click_script_test)
     set_tests_properties(walk_to_click_script PROPERTIES LABELS sample)
+    # The Load box's loader (walk_session.cpp needs no window).
+    add_executable(walk_to_click_loader_test loader_test.cpp walk_session.cpp)
+    target_link_libraries(walk_to_click_loader_test PRIVATE gait_offline nlohmann_json::nlohmann_json
+                          Threads::Threads GTest::gtest_main)
+    target_include_directories(walk_to_click_loader_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(walk_to_click_loader_test PRIVATE
+      WALK_TO_CLICK_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/test_tmp")
+    add_test(NAME walk_to_click_load_box COMMAND walk_to_click_loader_test)
+    set_tests_properties(walk_to_click_load_box PROPERTIES LABELS sample)
   endif()
 endif()
