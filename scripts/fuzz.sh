@@ -6,7 +6,7 @@
 #   scripts/fuzz.sh --time 3600     every harness for an hour
 #   scripts/fuzz.sh --runs 5000000 gait_fuzz_bvh    one harness, longer
 #   scripts/fuzz.sh --jobs 2 gait_fuzz_controller   1,000,000 runs on 2 cores
-#   scripts/fuzz.sh --catalogue     rewrite docs/errors.md from gait_error_catalogue
+#   scripts/fuzz.sh --catalogue     rewrite docs/fuzz-findings.md from gait_error_catalogue
 #
 # Options: --runs N | --time SECONDS   per harness (default --runs 1000000)
 #          --ci                        bounded mode: CI_RUNS runs each (below)
@@ -100,8 +100,8 @@ configure() {
 if [[ $catalogue -eq 1 ]]; then
   configure
   nice -n 10 cmake --build "$BUILD" --target gait_error_catalogue -j2
-  "$BUILD/tests/fuzz/gait_error_catalogue" > docs/errors.md
-  echo "wrote docs/errors.md"
+  "$BUILD/tests/fuzz/gait_error_catalogue" > docs/fuzz-findings.md
+  echo "wrote docs/fuzz-findings.md"
   exit 0
 fi
 

@@ -3,7 +3,7 @@
 #
 #   scripts/sanitizers.sh asan   ASan + UBSan build, every ctest test (unit,
 #                                integration, C API, fuzz seed replays and the
-#                                docs/errors.md check)
+#                                docs/fuzz-findings.md check)
 #   scripts/sanitizers.sh tsan   ThreadSanitizer build, the multi-threaded
 #                                tests: names matching $TSAN_TESTS (threads,
 #                                concurrency, the bake; see below) and tests
@@ -16,7 +16,7 @@
 # libgait_c.so, which is linked with --no-undefined), -O1 -g with asserts
 # on, benchmarks and samples off. The ASan build also builds the fuzz
 # harnesses in replay mode (-DGAIT_BUILD_FUZZERS=ON): ctest replays their
-# seed corpora under ASan+UBSan and checks docs/errors.md. The libFuzzer
+# seed corpora under ASan+UBSan and checks docs/fuzz-findings.md. The libFuzzer
 # runs themselves are scripts/fuzz.sh (clang). Any sanitizer report fails
 # the test it happens in (halt_on_error / abort_on_error), so ctest goes red.
 # Prints how long each phase took.

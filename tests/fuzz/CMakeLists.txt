@@ -13,8 +13,8 @@
 #   of gait follow), gait_fuzz_asset, gait_fuzz_controller (C API),
 #   gait_fuzz_controller_cpp (the same inputs through the C++ Controller)
 #   gait_make_fuzz_seeds / gait_fuzz_seeds  writes seeds/ in this build dir
-#   gait_error_catalogue                    prints docs/errors.md
-# Tests (label "fuzz"): each harness replays its seeds; docs/errors.md is
+#   gait_error_catalogue                    prints docs/fuzz-findings.md
+# Tests (label "fuzz"): each harness replays its seeds; docs/fuzz-findings.md is
 # what gait_error_catalogue prints.
 
 set(GAIT_FUZZ_SEED_DIR ${CMAKE_CURRENT_BINARY_DIR}/seeds)
@@ -86,6 +86,6 @@ target_link_libraries(gait_error_catalogue PRIVATE gait_offline nlohmann_json::n
 target_compile_definitions(gait_error_catalogue PRIVATE GAIT_CATALOGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME gait_error_catalogue_is_current
   COMMAND ${CMAKE_COMMAND} -DCATALOGUE=$<TARGET_FILE:gait_error_catalogue>
-          -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/errors.md
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/fuzz-findings.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catalogue.cmake)
 set_tests_properties(gait_error_catalogue_is_current PROPERTIES LABELS fuzz)

@@ -1,4 +1,4 @@
-# ctest: docs/errors.md must be exactly what gait_error_catalogue prints, so
+# ctest: docs/fuzz-findings.md must be exactly what gait_error_catalogue prints, so
 # that the catalogue of malformed inputs stays true. Regenerate it with
 #   scripts/fuzz.sh --catalogue
 execute_process(COMMAND ${CATALOGUE} OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)

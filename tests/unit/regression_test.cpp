@@ -1,7 +1,7 @@
 // Regression tests for what the fuzz harnesses (tests/fuzz/, issue #8) found.
 // Each test is one finding: the input (built here from the frozen asset, so
 // the test needs no fuzz build), what used to happen, and what must happen
-// now. docs/errors.md lists the same inputs with their messages.
+// now. docs/fuzz-findings.md lists the same inputs with their messages.
 #include <gtest/gtest.h>
 
 #include <cmath>
