@@ -5,9 +5,6 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "gait/offline/asset_writer.h"
-#include "gait/offline/gltf_exporter.h"
-
 namespace gait::cli {
 
 int usage_error(const std::string& message, const std::string& command) {

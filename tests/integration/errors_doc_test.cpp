@@ -76,11 +76,13 @@ struct Case {
   bool needs_data = false;
 };
 
-// The inputs the cases fail on, in one folder.
+// The inputs the cases fail on, in one folder per test (ctest runs the
+// tests of a suite in parallel processes).
 class ErrorsDoc : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = test::temp_dir("errors_doc");
+  void SetUp() override {
+    dir_ = test::temp_dir(std::string("errors_doc_") +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A .glb of the walker, a small bake of it, a truncated copy.
@@ -142,10 +144,8 @@ class ErrorsDoc : public ::testing::Test {
     }
   }
 
-  static fs::path dir_;
+  fs::path dir_;
 };
-
-fs::path ErrorsDoc::dir_;
 
 std::vector<Case> cases() {
   return {
