@@ -1,6 +1,7 @@
 // glTF inputs whose work used to grow with the square of their size: a long
-// chain of nodes (the cycle check walked up from every node) and a skin of
-// too many joints (its cap was checked after that walk). Each test here has
+// chain of nodes (the cycle check walked up from every node; now linear,
+// and more than 65536 nodes are refused before tinygltf parses them) and a
+// skin of too many joints (its cap was checked after that walk). Each test here has
 // a 120 s ctest timeout: a hang is the failure.
 #include <gtest/gtest.h>
 
@@ -37,27 +38,31 @@ std::span<const uint8_t> as_bytes(const std::string& s) {
   return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
 }
 
-TEST(GltfBounds, AChainOfAHundredThousandNodesImports) {
-  const std::string doc = chain_doc(100000, 2);
+TEST(GltfBounds, AChainOfSixtyThousandNodesImports) {
+  const std::string doc = chain_doc(60000, 2);
   Result<Character> r = parse_gltf(as_bytes(doc), "chain.gltf");
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   EXPECT_EQ(r->skeleton.joint_count(), 2);
   EXPECT_EQ(r->skeleton.parents[1], 0);
 }
 
-TEST(GltfBounds, AChainOfAMillionNodesIsRefusedBeforeItIsParsed) {
-  const std::string doc = chain_doc(1000000, 2);
-  Result<Character> r = parse_gltf(as_bytes(doc), "chain.gltf");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
-  EXPECT_EQ(r.status().message(),
-            "chain.gltf: more than 131072 nodes; Gait imports a character, not a scene of that "
-            "size");
+TEST(GltfBounds, ChainsOfAHundredThousandAndAMillionNodesAreRefusedBeforeTheyAreParsed) {
+  for (int nodes : {100000, 1000000}) {
+    const std::string doc = chain_doc(nodes, 2);
+    Result<Character> r = parse_gltf(as_bytes(doc), "chain.gltf");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
+    EXPECT_EQ(r.status().message(),
+              "chain.gltf: more than 65536 nodes; Gait imports a character, not a scene of that "
+              "size");
+  }
 }
 
 TEST(GltfBounds, TheJointCapComesBeforeTheHierarchyWalk) {
-  const std::string doc = chain_doc(70000, 70000);
-  Result<Character> r = parse_gltf(as_bytes(doc), "joints.gltf");
+  // 70,000 skin entries over a 60,000-node chain (10,000 listed twice).
+  json d = json::parse(chain_doc(60000, 60000));
+  for (int k = 0; k < 10000; ++k) d["skins"][0]["joints"].push_back(k);
+  Result<Character> r = parse_gltf(as_bytes(d.dump()), "joints.gltf");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
   EXPECT_EQ(r.status().message(), "joints.gltf: skins[0] has 70000 joints, more than 65535");

@@ -36,9 +36,9 @@ struct UriField {
   std::string decoded;
 };
 
-// At most this many nodes: bounds tinygltf's work (and memory, ~0.7 KB a
-// node) before it runs.
-inline constexpr size_t kMaxNodes = size_t{1} << 17;
+// At most this many nodes (as many as a skin may have joints): bounds
+// tinygltf's work (some 5 us and 0.7 KB a node) before it runs.
+inline constexpr size_t kMaxNodes = size_t{1} << 16;
 
 // Checks the JSON text: negative unsigned fields are refused (kParseError,
 // "<src>: accessors[2].byteOffset: -4 is negative ..."), so is a document of

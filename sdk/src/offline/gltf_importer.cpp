@@ -114,11 +114,19 @@ Result<std::vector<uint8_t>> read_file(const std::string& path) {
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) return Status{StatusCode::kNotFound, path + ": file not found"};
   if (!fs::is_regular_file(st)) return Status{StatusCode::kIoError, path + ": not a regular file"};
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Status{StatusCode::kIoError, path + ": cannot read its size: " + ec.message()};
+  if (size > std::numeric_limits<uint32_t>::max())
+    return Status{StatusCode::kUnsupported, path + ": files of 4 GiB or more are not supported"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status{StatusCode::kIoError, path + ": cannot open for reading"};
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-  if (in.bad()) return Status{StatusCode::kIoError, path + ": read failed"};
+  // One read of the known size (a byte-at-a-time iterator took 0.2 s for
+  // 22 MB).
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (in.bad() || in.gcount() != static_cast<std::streamsize>(size))
+    return Status{StatusCode::kIoError, path + ": read " + std::to_string(in.gcount()) + " of " +
+                                            std::to_string(size) + " bytes"};
   return bytes;
 }
 
