@@ -120,7 +120,7 @@ class ErrorsDoc : public ::testing::Test {
     write_text(dir_ / "slow.json", R"({"waypoints": [[0, 3]], "speed": 1e-30})");
     write_text(dir_ / "comma.json", "{\"waypoints\": [[0, 3],\n  [2, 5],\n]}\n");
     write_text(dir_ / "fast.json", R"({"waypoints": [[0, 3]], "speed": 9})");
-    write_text(dir_ / "long.json", R"({"waypoints": [[0, 10000]]})");
+    write_text(dir_ / "long.json", R"({"waypoints": [[0, 1000]]})");
     // Outputs that may not be replaced.
     mkfifo((dir_ / "pipe.gait").c_str(), 0600);
     fs::create_directories(dir_ / "taken.gait");
@@ -218,7 +218,7 @@ std::vector<Case> cases() {
        "at --min-quality 0.5): the character walks at most that fast"},
       {"an export too long", {"follow", "walker.gait", "--path", "long.json", "--export", "long.glb"},
        1,
-       "gait: OutOfRange: --export long.glb: the walk takes about 8333 s (10000 m at 1.2 m/s); "
+       "gait: OutOfRange: --export long.glb: the walk takes about 833 s (1000 m at 1.2 m/s); "
        "--export records at most 600 s of motion: shorten the path or leave --export out"},
       // Outputs.
       {"a wrong extension", {"export", "--builtin", "-o", "walker.bvh"}, 1,
