@@ -1,4 +1,5 @@
 #include "gltf_files.h"
+#include "printable.h"
 
 #include <cstdio>
 #include <cstring>
@@ -47,23 +48,8 @@ std::string url_decode(std::string_view s) {
 
 bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 
-// Printable form of a uri for messages (control bytes as \xNN, at most 200
-// characters).
-std::string shown(std::string_view s) {
-  std::string out;
-  for (size_t i = 0; i < s.size() && i < 200; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (s.size() > 200) out += "...";
-  return out;
-}
+// A uri in a message.
+std::string shown(std::string_view s) { return printable(s, 200); }
 
 // The unsigned integer fields tinygltf reads with ParseUnsignedProperty (a
 // negative or fractional value is taken as absent there).

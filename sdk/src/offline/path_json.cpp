@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gait/offline/path_eval.h"
+#include "printable.h"
 
 namespace gait {
 namespace {
@@ -85,21 +86,7 @@ size_t distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-std::string shown_key(const std::string& k) {
-  std::string out;
-  for (size_t i = 0; i < k.size() && i < 40; ++i) {
-    const auto c = static_cast<unsigned char>(k[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (k.size() > 40) out += "...";
-  return out;
-}
+std::string shown_key(const std::string& k) { return printable(k, 40); }
 
 // nlohmann's parse_error message without its "[json.exception...] parse
 // error at line L, column C: " prefix (we give the position ourselves).
