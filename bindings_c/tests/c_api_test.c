@@ -1915,8 +1915,16 @@ static void test_header_rows(void) {
   /* A clip that is not a walk (the CMU walk with a Frame Time of 2 s, a
    * 266 s cycle): UNSUPPORTED, with what was measured. */
   if (have_data("bvh/cmu_02_01_walk.bvh", other, sizeof other)) {
-    char* text = (char*)read_file(other, &n);
-    char* at = text ? strstr(text, "Frame Time:") : NULL;
+    /* read_file's bytes with a NUL after them, for strstr. */
+    unsigned char* raw = read_file(other, &n);
+    char* text = raw ? (char*)malloc((size_t)n + 1) : NULL;
+    char* at;
+    if (text) {
+      memcpy(text, raw, (size_t)n);
+      text[n] = '\0';
+    }
+    free(raw);
+    at = text ? strstr(text, "Frame Time:") : NULL;
     char* end = at ? strchr(at, '\n') : NULL;
     CHECK(end != NULL);
     if (end) {

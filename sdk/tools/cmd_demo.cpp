@@ -3,11 +3,11 @@
 // write everything into one folder.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <map>
-#include <filesystem>
-#include <iostream>
 #include <memory>
 
 #include "cli_common.h"

@@ -48,9 +48,11 @@ void release(Slot* slots, const std::string& path) {
 extern "C" void remove_pending_and_die(int sig) {
   for (int i = 0; i < kSlots; ++i)
     if (g_files[i].used) unlink(g_files[i].path);
-  // Deepest folders were claimed last; rmdir only removes empty ones.
-  for (int i = kSlots - 1; i >= 0; --i)
-    if (g_folders[i].used) rmdir(g_folders[i].path);
+  // rmdir removes only empty folders: a few passes take nested ones from
+  // the inside out whatever their slots.
+  for (int pass = 0; pass < 8; ++pass)
+    for (int i = kSlots - 1; i >= 0; --i)
+      if (g_folders[i].used) rmdir(g_folders[i].path);
   signal(sig, SIG_DFL);
   raise(sig);
 }

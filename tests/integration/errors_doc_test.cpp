@@ -291,7 +291,7 @@ TEST_F(ErrorsDoc, EachCasePrintsWhatThePageSays) {
   if (!have_data) GTEST_SKIP() << "the cases on the shared data were skipped (no test data)";
 }
 
-TEST_F(ErrorsDoc, EveryLineOnThePageComesFromACase) {
+TEST(ErrorsDocPage, EveryLineOnThePageComesFromACase) {
   std::set<std::string> produced;
   for (const Case& c : cases()) produced.insert(c.line);
   for (const std::string& line : documented_lines())
