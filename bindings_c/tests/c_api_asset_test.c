@@ -2,6 +2,9 @@
  * logging, info), save and load from a file and from memory, every bad
  * file its own code, 300 mutated files refused or usable, joints and the
  * rest pose, and the source frames a bake takes from a real clip. */
+/* mkfifo and stat are POSIX: asked for before any header. */
+#define _POSIX_C_SOURCE 200809L
+
 #include "gait.h" /* first: the header compiles on its own */
 
 #include <math.h>
@@ -10,26 +13,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include "c_test_support.h"
-
-/* The whole file in a malloc'ed buffer, or NULL. */
-static unsigned char* read_file(const char* path, long* size) {
-  FILE* f = fopen(path, "rb");
-  unsigned char* data;
-  *size = file_size(path);
-  if (!f || *size <= 0) {
-    if (f) fclose(f);
-    return NULL;
-  }
-  data = (unsigned char*)malloc((size_t)*size);
-  if (data && fread(data, 1, (size_t)*size, f) != (size_t)*size) {
-    free(data);
-    data = NULL;
-  }
-  fclose(f);
-  return data;
-}
 
 /* ---- bake ----------------------------------------------------------------- */
 
@@ -269,6 +256,51 @@ static void rehash(unsigned char* bytes, size_t size) {
 
 /* Any bytes: a documented code, never a crash; a loaded asset is usable.
  * The bytes are those of the walker.gait that test_save_and_load wrote. */
+/* gait_asset_save refuses "", a FIFO and a folder, changing nothing; a
+ * user's own "<name>.tmp" beside the target is never touched. A load's
+ * index options: a non-finite number is INVALID_ARGUMENT (the result's
+ * definition), a finite one out of range OUT_OF_RANGE. */
+static void test_save_refusals(void) {
+  char path[512], other[512];
+  gait_asset_load_desc ld;
+  gait_asset* a = (gait_asset*)kSentinel;
+  struct stat st;
+  test_error e;
+  long n;
+  unsigned char* bytes;
+  test_error_init(&e);
+
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_save(g_walker, "", &e.err));
+  CHECK(strcmp(e.text, "gait_asset_save: path is empty") == 0);
+  /* A FIFO (like a device) is refused with IO_ERROR and stays what it was. */
+  tmp_path(path, sizeof path, "rows_fifo.gait");
+  remove(path);
+  CHECK(mkfifo(path, 0600) == 0);
+  CHECK_RESULT(GAIT_RESULT_IO_ERROR, gait_asset_save(g_walker, path, &e.err));
+  CHECK(stat(path, &st) == 0 && S_ISFIFO(st.st_mode));
+  remove(path);
+  /* A folder too; the temporary file is a fresh mkstemp name. */
+  CHECK_RESULT(GAIT_RESULT_IO_ERROR, gait_asset_save(g_walker, GAIT_C_TEST_TMP, &e.err));
+  tmp_path(path, sizeof path, "rows_keep.gait");
+  tmp_path(other, sizeof other, "rows_keep.gait.tmp");
+  CHECK(write_file(other, "mine", 4));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_asset_save(g_walker, path, &e.err));
+  bytes = read_file(other, &n);
+  CHECK(bytes && n == 4 && memcmp(bytes, "mine", 4) == 0);
+  free(bytes);
+
+  memset(&ld, 0, sizeof ld);
+  ld.path = path;
+  ld.index.min_quality = (float)NAN;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(&ld, &a, &e.err));
+  ld.index.min_quality = 1.5f;
+  CHECK_RESULT(GAIT_RESULT_OUT_OF_RANGE, gait_asset_load(&ld, &a, &e.err));
+  ld.index.min_quality = 0.0f;
+  ld.index.quality_weight = (float)INFINITY;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(&ld, &a, &e.err));
+  CHECK(a == (gait_asset*)kSentinel);
+}
+
 static void test_mutated_assets(void) {
   char path[512];
   long size = 0;
@@ -464,6 +496,7 @@ int main(void) {
   static const named_test tests[] = {
       {"bake_walker", test_bake_walker},
       {"save_and_load", test_save_and_load},
+      {"save_refusals", test_save_refusals},
       {"mutated_assets", test_mutated_assets},
       {"joints", test_joints},
       {"frame_range", test_frame_range},

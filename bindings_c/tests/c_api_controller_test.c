@@ -64,6 +64,34 @@ static void test_controller_create_errors(void) {
   /* And with everything fixed it works. */
   CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&d, &c, NULL));
   CHECK(gait_controller_destroy(c) == GAIT_RESULT_OK);
+  c = NULL;
+  /* A start position and heading may be negative; max_substep is 0.001..1 s
+   * and max_tick at most 10 s. */
+  memset(&d, 0, sizeof d);
+  d.asset = g_walker;
+  d.start_position.x = -3.0f;
+  d.start_position.z = -2.0f;
+  d.start_heading = -2.5f;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&d, &c, NULL));
+  if (c) {
+    gait_controller_state s = get_state(c);
+    CHECK(s.position.x == -3.0f && s.position.z == -2.0f);
+    CHECK(fabsf(wrap_angle(s.facing + 2.5f)) < 1e-4f);
+    gait_controller_destroy(c);
+    c = NULL;
+  }
+  memset(&d, 0, sizeof d);
+  d.asset = g_walker;
+  d.max_substep = 0.0005f;
+  EXPECT_CREATE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "max_substep 0.0005");
+  d.max_substep = 1.5f;
+  EXPECT_CREATE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "max_substep 1.5");
+  d.max_substep = 1.0f;
+  d.max_tick = 10.5f;
+  EXPECT_CREATE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "max_tick 10.5");
+  d.max_tick = 10.0f;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&d, &c, NULL));
+  CHECK(gait_controller_destroy(c) == GAIT_RESULT_OK);
   CHECK(gait_controller_destroy(NULL) == GAIT_RESULT_OK);
   CHECK(gait_asset_destroy(NULL) == GAIT_RESULT_OK);
   CHECK(gait_path_follower_destroy(NULL) == GAIT_RESULT_OK);

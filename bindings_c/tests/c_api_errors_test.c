@@ -2,6 +2,9 @@
  * every result's string, the message buffer (truncation, UTF-8, clearing),
  * every bad bake desc and source file with its documented code, and NULL
  * handles and bad struct sizes everywhere. */
+/* mkdir is POSIX: asked for before any header. */
+#define _POSIX_C_SOURCE 200809L
+
 #include "gait.h" /* first: the header compiles on its own */
 
 #include <math.h>
@@ -10,6 +13,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include "c_test_support.h"
 
@@ -167,16 +172,16 @@ static void test_bake_errors(void) {
   d.index.min_quality = 1.5f;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality 1.5");
   d.index.min_quality = (float)NAN;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "min_quality NaN");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "min_quality NaN");
   small_walker_bake_desc(&d);
   d.index.neighbours = 65;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "neighbours 65");
   small_walker_bake_desc(&d);
   d.index.quality_weight = (float)INFINITY;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "quality_weight inf");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "quality_weight inf");
   small_walker_bake_desc(&d);
   d.index.stride_weight = (float)NAN;
-  EXPECT_BAKE_FAILURE(GAIT_RESULT_OUT_OF_RANGE, &d, "stride_weight NaN");
+  EXPECT_BAKE_FAILURE(GAIT_RESULT_INVALID_ARGUMENT, &d, "stride_weight NaN");
 
   /* Files. */
   small_walker_bake_desc(&d);
@@ -212,6 +217,110 @@ static void test_bake_errors(void) {
   d.box.cadence.count = 1;
   EXPECT_BAKE_FAILURE(GAIT_RESULT_NOT_FOUND, &d, "nothing valid");
 
+}
+
+/* A bake failure with a message containing `part` (and, when `absent` is not
+ * NULL, not containing it). */
+static void expect_bake_message(gait_result expected, const gait_asset_bake_desc* d,
+                                const char* part, const char* absent, int line) {
+  gait_asset* a = (gait_asset*)kSentinel;
+  test_error e;
+  gait_result r;
+  test_error_init(&e);
+  r = gait_asset_bake(d, &a, &e.err);
+  ++g_checks;
+  if (r != expected || a != (gait_asset*)kSentinel || !strstr(e.text, part) ||
+      (absent && strstr(e.text, absent))) {
+    ++g_failures;
+    fprintf(stderr, "%s:%d: bake returned %s '%s', expected %s with '%s'%s%s\n", __FILE__, line,
+            gait_result_string(r), e.text, gait_result_string(expected), part,
+            absent ? " and without " : "", absent ? absent : "");
+  }
+}
+#define EXPECT_BAKE_MESSAGE(expected, desc, part, absent) \
+  expect_bake_message(expected, desc, part, absent, __LINE__)
+
+/* The sources gait_asset_bake refuses, each with the code gait.h gives it
+ * and a message that says why. */
+static void test_bake_source_refusals(void) {
+  char path[512], other[512], dir[512];
+  gait_asset_bake_desc d;
+  long n;
+
+  /* A folder as the bake source is IO_ERROR (as documented), also one whose
+   * name ends in .glb. */
+  small_walker_bake_desc(&d);
+  d.source_path = GAIT_C_TEST_TMP;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_IO_ERROR, &d, "is a folder", NULL);
+  tmp_path(dir, sizeof dir, "rows_folder.glb");
+  mkdir(dir, 0700);
+  d.source_path = dir;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_IO_ERROR, &d, "is a folder", NULL);
+
+  /* clip_name is refused where there is no choice of clip. */
+  small_walker_bake_desc(&d);
+  d.clip_name = "Walk";
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_INVALID_ARGUMENT, &d, "the built-in walker has one clip", NULL);
+  tmp_path(path, sizeof path, "rows_clip.bvh");
+  CHECK(write_file(path, "HIERARCHY\n", 10));
+  d.source_path = path;
+  EXPECT_BAKE_MESSAGE(GAIT_RESULT_INVALID_ARGUMENT, &d, "is not a glTF file", NULL);
+
+  /* A glTF whose buffer lies outside its folder: UNSUPPORTED, naming the uri
+   * and telling nothing of the file (4,321 bytes) it points at. */
+  {
+    static const char kDoc[] =
+        "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [0]}],"
+        " \"nodes\": [{\"name\": \"root\"}], \"skins\": [{\"joints\": [0]}],"
+        " \"buffers\": [{\"byteLength\": 8, \"uri\": \"../rows_secret.bin\"}]}";
+    char secret[4321];
+    memset(secret, 'S', sizeof secret);
+    tmp_path(path, sizeof path, "rows_secret.bin");
+    CHECK(write_file(path, secret, sizeof secret));
+    tmp_path(dir, sizeof dir, "rows_model");
+    mkdir(dir, 0700);
+    tmp_path(path, sizeof path, "rows_model/m.gltf");
+    CHECK(write_file(path, kDoc, sizeof kDoc - 1));
+    small_walker_bake_desc(&d);
+    d.source_path = path;
+    EXPECT_BAKE_MESSAGE(GAIT_RESULT_UNSUPPORTED, &d,
+                        "buffers[0].uri '../rows_secret.bin' is refused: it has a '..' segment",
+                        "4321");
+  }
+
+  /* A clip that is not a walk (the CMU walk with a Frame Time of 2 s, a
+   * 266 s cycle): UNSUPPORTED, with what was measured. */
+  if (have_data("bvh/cmu_02_01_walk.bvh", other, sizeof other)) {
+    /* read_file's bytes with a NUL after them, for strstr. */
+    unsigned char* raw = read_file(other, &n);
+    char* text = raw ? (char*)malloc((size_t)n + 1) : NULL;
+    char* at;
+    char* end;
+    if (text) {
+      memcpy(text, raw, (size_t)n);
+      text[n] = '\0';
+    }
+    free(raw);
+    at = text ? strstr(text, "Frame Time:") : NULL;
+    end = at ? strchr(at, '\n') : NULL;
+    CHECK(end != NULL);
+    if (end) {
+      FILE* f;
+      tmp_path(path, sizeof path, "rows_slow.bvh");
+      f = fopen(path, "wb");
+      CHECK(f != NULL);
+      if (f) {
+        fwrite(text, 1, (size_t)(at - text), f);
+        fputs("Frame Time: 2", f);
+        fwrite(end, 1, (size_t)(n - (end - text)), f);
+        fclose(f);
+      }
+      small_walker_bake_desc(&d);
+      d.source_path = path;
+      EXPECT_BAKE_MESSAGE(GAIT_RESULT_UNSUPPORTED, &d, "not a walk: one cycle", NULL);
+    }
+    free(text);
+  }
 }
 
 /* ---- NULL handles ----------------------------------------------------------- */
@@ -274,6 +383,7 @@ int main(void) {
       {"result_strings", test_result_strings},
       {"error_buffer", test_error_buffer},
       {"bake_errors", test_bake_errors},
+      {"bake_source_refusals", test_bake_source_refusals},
       {"null_handles", test_null_handles},
   };
   return run_walker_suite("gait_c_api_errors_tests", tests, sizeof tests / sizeof tests[0]);

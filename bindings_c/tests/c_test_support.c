@@ -162,6 +162,23 @@ void tmp_path(char* out, size_t cap, const char* name) {
   snprintf(out, cap, "%s/%s", GAIT_C_TEST_TMP, name);
 }
 
+unsigned char* read_file(const char* path, long* size) {
+  FILE* f = fopen(path, "rb");
+  unsigned char* data;
+  *size = file_size(path);
+  if (!f || *size <= 0) {
+    if (f) fclose(f);
+    return NULL;
+  }
+  data = (unsigned char*)malloc((size_t)*size);
+  if (data && fread(data, 1, (size_t)*size, f) != (size_t)*size) {
+    free(data);
+    data = NULL;
+  }
+  fclose(f);
+  return data;
+}
+
 void* counting_alloc(size_t size, void* user) {
   counting_allocator* a = (counting_allocator*)user;
   if (a->fail_from && a->allocs + 1 >= a->fail_from) return NULL;

@@ -108,6 +108,8 @@ void check_pose_consistent(const gait_controller* c);
 long file_size(const char* path);
 int write_file(const char* path, const void* data, size_t size);
 void tmp_path(char* out, size_t cap, const char* name);
+/* The whole file in a malloc'ed buffer (no NUL after it), or NULL. */
+unsigned char* read_file(const char* path, long* size);
 
 /* The path of a clip in the test data ($GAIT_TEST_DATA or the folder beside
  * the project); 1 when it is there. Missing: a skip with a message, or a

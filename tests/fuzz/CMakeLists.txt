@@ -1,4 +1,4 @@
-# Fuzz harnesses (issue #8), their seed corpora and the error catalogue.
+# Fuzz harnesses, their seed corpora and the catalogue of malformed inputs.
 #
 # With clang the harnesses are libFuzzer binaries (-fsanitize=fuzzer, plus
 # address,undefined unless GAIT_SANITIZE already adds them). For coverage to
@@ -8,11 +8,13 @@
 # built with a replay main (replay_main.cpp) that runs the seed corpus once.
 #
 # Targets:
-#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_asset, gait_fuzz_controller (C API),
+#   gait_fuzz_bvh, gait_fuzz_gltf, gait_fuzz_gltf_files (import_gltf from a
+#   folder, with the file-access oracle), gait_fuzz_path_json (the path file
+#   of gait follow), gait_fuzz_asset, gait_fuzz_controller (C API),
 #   gait_fuzz_controller_cpp (the same inputs through the C++ Controller)
 #   gait_make_fuzz_seeds / gait_fuzz_seeds  writes seeds/ in this build dir
-#   gait_error_catalogue                    prints docs/errors.md
-# Tests (label "fuzz"): each harness replays its seeds; docs/errors.md is
+#   gait_error_catalogue                    prints docs/fuzz-findings.md
+# Tests (label "fuzz"): each harness replays its seeds; docs/fuzz-findings.md is
 # what gait_error_catalogue prints.
 
 set(GAIT_FUZZ_SEED_DIR ${CMAKE_CURRENT_BINARY_DIR}/seeds)
@@ -69,6 +71,9 @@ endfunction()
 
 gait_add_fuzzer(gait_fuzz_bvh bvh gait_offline fuzz_bvh.cpp)
 gait_add_fuzzer(gait_fuzz_gltf gltf gait_offline fuzz_gltf.cpp)
+# import_gltf() from a fixture folder: the file-access oracle.
+gait_add_fuzzer(gait_fuzz_gltf_files gltf_files gait_offline fuzz_gltf_files.cpp)
+gait_add_fuzzer(gait_fuzz_path_json path_json gait_offline fuzz_path_json.cpp)
 gait_add_fuzzer(gait_fuzz_asset asset gait_offline fuzz_asset.cpp)
 # The controller through the C API (bindings_c, the static library, which
 # holds the SDK objects too); the same inputs through the C++ API.
@@ -81,6 +86,6 @@ target_link_libraries(gait_error_catalogue PRIVATE gait_offline nlohmann_json::n
 target_compile_definitions(gait_error_catalogue PRIVATE GAIT_CATALOGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME gait_error_catalogue_is_current
   COMMAND ${CMAKE_COMMAND} -DCATALOGUE=$<TARGET_FILE:gait_error_catalogue>
-          -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/errors.md
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/fuzz-findings.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catalogue.cmake)
 set_tests_properties(gait_error_catalogue_is_current PROPERTIES LABELS fuzz)

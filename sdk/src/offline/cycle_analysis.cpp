@@ -12,6 +12,7 @@
 
 #include "cycle_steps.h"
 #include "gait/core/fk.h"
+#include "gait/offline/walk_check.h"
 
 namespace gait {
 namespace {
@@ -111,6 +112,7 @@ Result<CycleAnalysis> analyze_cycle(const Character& ch, const LegMap& legs,
   out.report.peak_speed_mps = window.peak_speed;
   out.report.selection = window.selection;
   out.report.candidates = std::move(window.candidates);
+  GAIT_RETURN_IF_ERROR(check_walk(out.report, ch.name, ch.clip.fps));
   return out;
 }
 
