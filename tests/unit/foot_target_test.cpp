@@ -1,9 +1,7 @@
-// foot_target(): the per-phase goal of the ankle (leg_solver.h), on a
-// synthetic step: a foot held by its toe while the heel rises, lifted, swung
-// and brought down onto the next lock, with an animation (FK) that drifts
-// away from the planted foot as a deformed cycle does. Metres, Y up, +Z
-// forward; time t is in frames from toe-off (Departing is t in [-10, 0),
-// Flying [0, 20), Landing [20, 24), Supporting after).
+// foot_target(): the per-phase goal of the ankle (leg_solver.h), on
+// synthetic toe-offs. Metres, Y up, +Z forward; time is in units of the
+// Departing phase (progress = t for t in [0, 1), Supporting before, Flying
+// after), so velocities are in metres per Departing.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,185 +17,219 @@ float rotation_angle(const Quat& a, const Quat& b) {
   return 2.0f * std::acos(std::min(1.0f, std::abs(glm::dot(a, b))));
 }
 
-constexpr float kDepart = 10.0f, kFly = 20.0f, kLand = 4.0f, kSwingEnd = 14.0f;
-
-struct Step {
+// A foot planted flat at `lock` that the (deformed) animation carries away
+// while it raises the heel and, from `lift_at` on, lifts the toe.
+struct ToeOff {
   Vec3 tip_local{0.0f, -0.05f, 0.15f};  // toe 15 cm ahead of, 5 cm below the ankle
-  // The stance left behind and the one to come.
-  FootLock left{{0.1f, 0.08f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}};
-  FootLock next{{0.12f, 0.08f, 1.30f}, {1.0f, 0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}};
-  float drift = 0.004f;  // m per frame the animation drifts ahead of the held toe
-  float yaw_rate = 0.01f;  // rad per frame the body turns
+  FootLock lock{{0.1f, 0.08f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}};
+  float gap0 = 0.03f;       // FK toe ahead of the locked toe when Departing starts (m)
+  float gap_rate = 0.05f;   // ... and drifting further (m per Departing): stride < 1
+  float pitch0 = 0.05f;     // heel already rising when Departing starts (rad)
+  float pitch_rate = 0.6f;  // rad per Departing
+  float yaw0 = 0.0f;        // the body's turn since the lock (rad about +Y)
+  float yaw_rate = 0.0f;    // rad per Departing
+  float lift_at = 0.65f;    // the FK toe leaves the ground here ...
+  float lift_rate = 0.12f;  // ... rising as lift_rate * (t - lift_at)^2 (m)
 
-  // The animated foot: over Departing the heel rises about a toe that
-  // drifts; in the air it travels to 6 cm short of the next lock (the
-  // deformation is off by that), rising and coming down; in Landing it
-  // settles forward by 3 cm more.
-  FootTarget fk(float t) const {
-    const Quat yaw = glm::angleAxis(yaw_rate * (t + kDepart), Vec3(0.0f, 1.0f, 0.0f));
-    if (t < 0.0f) {
-      const float p = (t + kDepart) / kDepart;
-      const Quat r = glm::normalize(yaw * glm::angleAxis(0.6f * p, Vec3(1.0f, 0.0f, 0.0f)));
-      const Vec3 toe = left.position + tip_local + Vec3(0.0f, 0.0f, drift * (t + kDepart));
-      return {toe - r * tip_local, r};
-    }
-    const Vec3 start = fk(-1e-4f).position;
-    const Vec3 end = next.position - Vec3(0.0f, 0.0f, 0.06f);
-    if (t < kFly) {
-      const float p = t / kFly;
-      const float s = p * p * (3.0f - 2.0f * p);
-      Vec3 a = start + (end - start) * s;
-      a.y += 0.15f * std::sin(3.14159265f * p);
-      // The heel rise of toe-off flattens out in the air.
-      return {a, glm::normalize(yaw * glm::angleAxis(0.6f * (1.0f - s), Vec3(1.0f, 0.0f, 0.0f)))};
-    }
-    const float p = std::min(1.0f, (t - kFly) / kLand);
-    return {end + Vec3(0.0f, 0.0f, 0.03f * p), yaw};
+  Vec3 locked_toe() const { return lock.position + lock.rotation * tip_local; }
+  // The foot's root-space rotation in the source (root = world here, but
+  // the yaw of the body is applied on top of it in the world).
+  Quat source_rotation(float t) const {
+    return glm::angleAxis(pitch0 + pitch_rate * t, Vec3(1.0f, 0.0f, 0.0f));
   }
-
+  Quat yaw(float t) const { return glm::angleAxis(yaw0 + yaw_rate * t, Vec3(0.0f, 1.0f, 0.0f)); }
+  Vec3 fk_toe(float t) const {
+    const float up = t > lift_at ? lift_rate * (t - lift_at) * (t - lift_at) : 0.0f;
+    return locked_toe() + Vec3(0.0f, up, gap0 + gap_rate * t);
+  }
+  FootTarget fk(float t) const {
+    const Quat r = glm::normalize(yaw(t) * source_rotation(t));
+    return {fk_toe(t) - r * tip_local, r};
+  }
   PhaseState phase(float t) const {
     PhaseState ph;
     if (t < 0.0f) {
-      ph.phase = FootPhase::kDeparting;
-      ph.progress = (t + kDepart) / kDepart;
-    } else if (t < kFly) {
-      ph.phase = FootPhase::kFlying;
-      ph.progress = t / kFly;
-      ph.frames_into_swing = t;
-      ph.swing_frames = kSwingEnd;
-      ph.flying_frames = kFly;
-      ph.air = t < kSwingEnd ? AirStage::kSwinging : AirStage::kReaching;
-    } else if (t < kFly + kLand) {
-      ph.phase = FootPhase::kLanding;
-      ph.progress = (t - kFly) / kLand;
-    } else {
       ph.phase = FootPhase::kSupporting;
+      ph.progress = std::clamp(1.0f + t, 0.0f, 1.0f);
+    } else if (t < 1.0f) {
+      ph.phase = FootPhase::kDeparting;
+      ph.progress = t;
+    } else {
+      ph.phase = FootPhase::kFlying;
+      ph.progress = t - 1.0f;
     }
     return ph;
   }
-
-  // The input as the bake and the controller make it.
-  FootGoalInput input(float t, bool pinned = true) const {
-    FootGoalInput in;
-    in.phase = phase(t);
-    in.pinned = pinned;
-    in.tip_local = tip_local;
-    in.fk_source_rotation = glm::conjugate(glm::angleAxis(yaw_rate * (t + kDepart),
-                                                          Vec3(0.0f, 1.0f, 0.0f))) *
-                            fk(t).rotation;
-    in.lock = t < 0.0f ? left : next;
-    FkFoot at_land;
-    at_land.ankle = fk(kFly).position;
-    in.landing_offset = landing_offset(next, at_land);
-    FkFoot off;
-    off.ankle = fk(0.0f).position;
-    off.toe = off.ankle + fk(0.0f).rotation * tip_local;
-    off.rotation = fk(0.0f).rotation;
-    swing_from_held_toe(left, tip_local, off, &in.swing);
-    in.swing.end = kSwingEnd;
-    in.swing.to = in.landing_offset;
-    return in;
+  FootTarget goal(float t) const {
+    return foot_target(phase(t), fk(t), source_rotation(t), lock, tip_local);
   }
-  FootTarget goal(float t, bool pinned = true) const { return foot_target(input(t, pinned), fk(t)); }
   Vec3 goal_toe(float t) const {
     const FootTarget g = goal(t);
     return g.position + g.rotation * tip_local;
   }
 };
 
-TEST(FootTargetSupporting, IsTheLock) {
-  Step s;
-  const FootTarget g = s.goal(kFly + kLand + 1.0f);
-  EXPECT_EQ(g.position, s.next.position);
-  EXPECT_EQ(g.rotation, s.next.rotation);
-}
-
-TEST(FootTargetDeparting, HoldsTheToeToTheEndOfDeparting) {
-  Step s;
-  for (float t = -kDepart; t < 0.0f; t += 0.25f) {
+TEST(FootTargetDeparting, HoldsTheToeWhileTheAnimationKeepsItDown) {
+  ToeOff f;
+  f.yaw0 = 0.2f;  // the body turned since the lock: the foot pivots on its toe
+  f.yaw_rate = 0.3f;
+  int checked = 0;
+  for (float t = 0.0f; t <= f.lift_at; t += 0.01f) {
     SCOPED_TRACE(t);
-    const Vec3 held = s.left.position + s.left.rotation * s.tip_local;
-    EXPECT_LT(glm::length(horizontal(s.goal_toe(t) - held)), 1e-5f);
+    // The animation moves the toe away (3 to 6 cm) ...
+    ASSERT_GT(glm::length(horizontal(f.fk_toe(t) - f.locked_toe())), 0.029f);
+    // ... the goal keeps it where it was planted.
+    EXPECT_LT(glm::length(horizontal(f.goal_toe(t) - f.locked_toe())), 1e-5f);
+    ++checked;
   }
-  // The animation had drifted 4 cm away: the toe was not released.
-  EXPECT_GT(glm::length(horizontal(s.fk(-1e-3f).position - s.goal(-1e-3f).position)), 0.035f);
-}
-
-TEST(FootTargetSwing, StartsWhereTheHeldToeIsAtTheAnimationsSpeed) {
-  Step s;
-  const float e = 1e-3f;
-  // Position: the toe at the last instant of Departing and the first of Flying.
-  EXPECT_LT(glm::length(s.goal_toe(e) - s.goal_toe(-e)), 2e-3f);
-  // Then it leaves as the animation does (the offset starts at rest).
-  const Vec3 v_goal = (s.goal(2 * e).position - s.goal(e).position) / e;
-  const Vec3 v_fk = (s.fk(2 * e).position - s.fk(e).position) / e;
-  EXPECT_LT(glm::length(v_goal - v_fk), 1e-3f);  // m per frame
-}
-
-TEST(FootTargetSwing, CarriesTheOffsetToTheLandingAndIsSmooth) {
-  Step s;
-  // At the window's end and while reaching, the goal is FK plus the
-  // landing offset: the ankle arrives above the next lock.
-  for (float t : {kSwingEnd, kSwingEnd + 3.0f, kFly - 1e-3f}) {
+  EXPECT_GT(checked, 60);
+  // Past the ease-in the toe is at the animation's height and the heel rises
+  // with the animation: the foot turns about the planted toe.
+  for (float t = 0.3f; t <= f.lift_at; t += 0.05f) {
     SCOPED_TRACE(t);
-    const FootGoalInput in = s.input(t);
-    EXPECT_LT(glm::length(s.goal(t).position - (s.fk(t).position + in.landing_offset)), 1e-4f);
-  }
-  EXPECT_LT(glm::length(horizontal(s.goal(kFly - 1e-3f).position - s.next.position)), 2e-4f);
-  // Continuous through the whole step (no jump in position).
-  float worst = 0.0f;
-  for (float t = -kDepart + 0.01f; t < kFly + kLand + 2.0f; t += 0.01f)
-    worst = std::max(worst, glm::length(s.goal(t).position - s.goal(t - 0.01f).position));
-  EXPECT_LT(worst, 0.01f);  // at most 1 cm per hundredth of a frame
-}
-
-TEST(FootTargetLanding, KeepsTheAnkleWhereItPlants) {
-  Step s;
-  for (float t = kFly; t < kFly + kLand; t += 0.1f) {
-    SCOPED_TRACE(t);
-    const FootTarget g = s.goal(t);
-    EXPECT_LT(glm::length(horizontal(g.position - s.next.position)), 1e-5f);
-    EXPECT_NEAR(g.position.y, s.fk(t).position.y, 1e-6f);  // settling as animated
-  }
-  // The animation is 3 cm off the lock still (6 cm short, settling 3 cm
-  // forward meanwhile); the goal does not move.
-  EXPECT_GT(glm::length(horizontal(s.fk(kFly + kLand - 0.01f).position - s.next.position)), 0.025f);
-}
-
-TEST(FootTargetUnpinned, FollowsTheAnimationOutsideTheSwing) {
-  Step s;
-  for (float t : {-5.0f, kSwingEnd + 2.0f, kFly + 1.0f, kFly + kLand + 1.0f}) {
-    SCOPED_TRACE(t);
-    const FootTarget g = s.goal(t, /*pinned=*/false);
-    EXPECT_EQ(g.position, s.fk(t).position);
-    EXPECT_EQ(g.rotation, s.fk(t).rotation);
+    EXPECT_NEAR(f.goal_toe(t).y, f.fk_toe(t).y, 1e-5f);
+    EXPECT_GT(f.goal(t).position.y, f.goal(t - 0.05f).position.y);
   }
 }
 
-TEST(SwingOffset, MeetsBothEndsInPositionAndRate) {
-  SwingPlan p;
-  p.start = 2.0f;
-  p.end = 12.0f;
-  p.from = Vec3(0.1f, 0.05f, -0.2f);
-  p.from_rate = Vec3(0.0f, 0.0f, 0.03f);
-  p.to = Vec3(-0.02f, 0.0f, 0.04f);
-  p.to_rate = Vec3(0.01f, 0.0f, 0.0f);
-  p.from_rotation = glm::angleAxis(0.4f, Vec3(0.0f, 1.0f, 0.0f));
-  const float e = 1e-3f;
-  EXPECT_LT(glm::length(swing_offset(p, p.start) - p.from), 1e-6f);
-  EXPECT_LT(glm::length(swing_offset(p, p.end) - p.to), 1e-6f);
-  EXPECT_LT(glm::length((swing_offset(p, p.start + e) - swing_offset(p, p.start)) / e - p.from_rate),
-            1e-3f);
-  EXPECT_LT(glm::length((swing_offset(p, p.end) - swing_offset(p, p.end - e)) / e - p.to_rate),
-            1e-3f);
-  // Clamped outside the plan.
-  EXPECT_LT(glm::length(swing_offset(p, 0.0f) - p.from), 1e-6f);
-  EXPECT_LT(glm::length(swing_offset(p, 20.0f) - p.to), 1e-6f);
-  // The rotation goes from from_rotation to none.
-  EXPECT_LT(rotation_angle(swing_rotation(p, p.start), p.from_rotation), 1e-3f);
-  EXPECT_LT(rotation_angle(swing_rotation(p, p.end), Quat(1.0f, 0.0f, 0.0f, 0.0f)), 1e-3f);
-  EXPECT_TRUE(in_swing(p, 11.9f));
-  EXPECT_FALSE(in_swing(p, 12.0f));
+TEST(FootTargetDeparting, ReleasesTheToeWhenTheAnimationLiftsIt) {
+  ToeOff f;
+  f.lift_at = 0.2f;  // an early toe-off: 4.8 cm up by t = 0.6
+  f.lift_rate = 0.3f;
+  const float t = 0.6f;  // before the forced release of the last 30 %
+  const float gap = glm::length(horizontal(f.fk_toe(t) - f.locked_toe()));
+  ASSERT_GT(gap, 0.05f);
+  EXPECT_LT(glm::length(horizontal(f.goal_toe(t) - f.fk_toe(t))), 1e-4f);
+  // While the toe was still down, it was held.
+  EXPECT_LT(glm::length(horizontal(f.goal_toe(0.2f) - f.locked_toe())), 1e-5f);
+}
+
+TEST(FootTargetDeparting, ReachesFkByTheEndEvenWithTheToeDown) {
+  ToeOff f;
+  f.lift_at = 2.0f;   // the animation never lifts the toe within Departing
+  f.gap0 = 0.15f;     // a large planted-to-FK gap (a short stride)
+  f.yaw0 = 0.5f;      // and a large turn since the lock
+  for (float t : {0.999f, 0.9999f, 1.0f - 1e-6f}) {
+    SCOPED_TRACE(t);
+    const FootTarget g = f.goal(t), fk = f.fk(t);
+    EXPECT_EQ(f.phase(t).phase, FootPhase::kDeparting);
+    EXPECT_LT(glm::length(g.position - fk.position), 2e-4f);
+    EXPECT_LT(rotation_angle(g.rotation, fk.rotation), 2e-3f);
+  }
+  // Halfway the toe is still planted: the gap is crossed at the end.
+  EXPECT_LT(glm::length(horizontal(f.goal_toe(0.5f) - f.locked_toe())), 1e-5f);
+}
+
+// Position and one-sided velocities (finite differences, metres per
+// Departing) on both sides of a phase boundary at time b.
+struct Boundary {
+  Vec3 before, after, v_before, v_after;
+  Quat r_before, r_after;
+};
+Boundary across(const ToeOff& f, float b, float h) {
+  // The goal just left of b is the limit of the phase before; at b itself
+  // the phase after starts.
+  const float left = std::nextafter(b, -1.0f);
+  Boundary x;
+  x.before = f.goal(left).position;
+  x.after = f.goal(b).position;
+  x.v_before = (x.before - f.goal(b - h).position) / h;
+  x.v_after = (f.goal(b + h).position - x.after) / h;
+  x.r_before = f.goal(left).rotation;
+  x.r_after = f.goal(b).rotation;
+  return x;
+}
+
+TEST(FootTargetDeparting, LeavesSupportingWithoutAJump) {
+  ToeOff f;  // the heel is already 0.05 rad up when Departing starts
+  f.yaw0 = 0.3f;
+  const Boundary x = across(f, 0.0f, 2e-3f);
+  // Supporting holds the lock.
+  EXPECT_LT(glm::length(x.before - f.lock.position), 1e-6f);
+  EXPECT_LT(glm::length(x.v_before), 1e-4f);
+  // Departing starts on it, at rest.
+  EXPECT_LT(glm::length(x.after - x.before), 1e-5f);
+  EXPECT_LT(rotation_angle(x.r_after, x.r_before), 1e-3f);
+  EXPECT_LT(glm::length(x.v_after), 0.02f);
+  // (the FK foot itself moves at > 0.05 m per Departing here)
+  EXPECT_GT(glm::length((f.fk(2e-3f).position - f.fk(0.0f).position) / 2e-3f), 0.05f);
+}
+
+TEST(FootTargetDeparting, JoinsFlyingWithoutAJump) {
+  for (float lift_at : {0.5f, 0.8f, 2.0f}) {
+    SCOPED_TRACE(lift_at);
+    ToeOff f;
+    f.lift_at = lift_at;
+    f.gap0 = 0.1f;
+    f.yaw_rate = 0.4f;
+    const float h = 1e-3f;
+    const Boundary x = across(f, 1.0f, h);
+    EXPECT_LT(glm::length(x.after - x.before), 1e-4f);
+    EXPECT_LT(rotation_angle(x.r_after, x.r_before), 2e-3f);
+    // Flying's velocity is the FK foot's; Departing arrives with it (the
+    // release's slope vanishes at the end, up to O(h) of the finite
+    // difference: 6 h / 0.3^2 of the 0.15 m gap).
+    const Vec3 v_fk = (f.fk(1.0f).position - f.fk(1.0f - h).position) / h;
+    EXPECT_LT(glm::length(x.v_before - v_fk), 0.02f + 0.05f * glm::length(v_fk));
+    EXPECT_LT(glm::length(x.v_before - x.v_after), 0.05f + 0.05f * glm::length(v_fk));
+  }
+}
+
+TEST(FootTargetDeparting, HasNoKinkAnywhere) {
+  // Second differences stay O(h^2) through Supporting, Departing and
+  // Flying: a velocity jump dv would show as dv * h.
+  ToeOff f;
+  f.lift_at = 0.5f;
+  f.yaw_rate = 0.4f;
+  const float h = 1e-3f;
+  float worst = 0.0f, where = 0.0f;
+  for (float t = -0.2f; t < 1.2f; t += 0.5f * h) {
+    const Vec3 d2 = f.goal(t + h).position - 2.0f * f.goal(t).position + f.goal(t - h).position;
+    const float a = glm::length(d2) / (h * h);
+    if (a > worst) worst = a, where = t;
+  }
+  // The largest legitimate acceleration: the 8 cm gap crossed in the last
+  // 30 % (6 / 0.3^2 * 0.08 = 5.3), the ease-in of the heel rise, the FK's own.
+  EXPECT_LT(worst, 60.0f) << "at t = " << where;
+}
+
+TEST(FootTargetDeparting, WithoutAToeTheAnkleIsHeld) {
+  ToeOff f;
+  f.tip_local = Vec3(0.0f);  // no toe joint: the ankle plays the toe's part
+  f.lift_at = 0.6f;
+  for (float t : {0.1f, 0.3f, 0.55f}) {
+    SCOPED_TRACE(t);
+    EXPECT_LT(glm::length(horizontal(f.goal(t).position - f.lock.position)), 1e-5f);
+  }
+  const float end = 1.0f - 1e-6f;
+  EXPECT_LT(glm::length(f.goal(end).position - f.fk(end).position), 2e-4f);
+}
+
+TEST(FootTargetLanding, BlendsFromFkIntoTheLockSmoothly) {
+  // Landing spans t in [0, 1) here; the FK foot comes down and forward.
+  const FootLock lock{{0.0f, 0.08f, 0.5f}, {1.0f, 0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}};
+  auto fk = [](float t) {
+    return FootTarget{{0.0f, 0.11f - 0.03f * t, 0.42f + 0.1f * t},
+                      glm::angleAxis(-0.2f * (1.0f - t), Vec3(1.0f, 0.0f, 0.0f))};
+  };
+  auto goal = [&](float t) {
+    PhaseState ph;
+    ph.phase = t < 0.0f ? FootPhase::kFlying : t < 1.0f ? FootPhase::kLanding
+                                                         : FootPhase::kSupporting;
+    ph.progress = t < 0.0f ? 1.0f + t : t < 1.0f ? t : t - 1.0f;
+    return foot_target(ph, fk(t), fk(t).rotation, lock, Vec3(0.0f, -0.05f, 0.15f));
+  };
+  const float h = 1e-3f;
+  // Into Landing: on FK, with FK's velocity.
+  EXPECT_LT(glm::length(goal(0.0f).position - fk(0.0f).position), 1e-6f);
+  const Vec3 v_fk = (fk(h).position - fk(0.0f).position) / h;
+  EXPECT_LT(glm::length((goal(h).position - goal(0.0f).position) / h - v_fk), 0.01f);
+  // Into Supporting: on the lock, at rest.
+  const float left = std::nextafter(1.0f, 0.0f);
+  EXPECT_LT(glm::length(goal(left).position - lock.position), 1e-5f);
+  EXPECT_LT(glm::length((goal(left).position - goal(1.0f - h).position) / h), 0.01f);
+  EXPECT_LT(rotation_angle(goal(left).rotation, lock.rotation), 1e-3f);
+  EXPECT_EQ(goal(1.0f).position, lock.position);
 }
 
 }  // namespace

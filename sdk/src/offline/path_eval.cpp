@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "gait/runtime/capsule.h"
-#include "motion_meter.h"
 
 namespace gait {
 namespace {
@@ -206,7 +205,6 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
     }
   }
 
-  MotionMeter meter(asset, o.dt);
   std::vector<Transform> prev_local(joints);
   std::vector<float> w_prev(joints, 0.0f);
   Vec3 prev_pts[kSideCount][2];
@@ -256,7 +254,6 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       continue;
     }
     quality_sum += ctl.quality();
-    meter.add_tick(ctl);
     // Feet: skate, drift, ground, IK.
     for (int s = 0; s < kSideCount; ++s) {
       const LegJoints& l = cyc.legs.legs[s];
@@ -337,13 +334,6 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       break;
     }
   }
-  // Hold the stand a little longer: nothing may move.
-  if (m.arrived)
-    for (float held = 0.0f; held < o.hold_after_arrival; held += o.dt) {
-      GAIT_RETURN_IF_ERROR(ctl.tick(o.dt, Vec2(0.0f), yaw_of(ctl.root_transform().rotation)));
-      meter.add_tick(ctl, /*count=*/false);
-    }
-  meter.finish(&m);
   result.record.dt = o.dt;
   m.time_s = static_cast<float>(static_cast<double>(ran) * o.dt);
   m.final_error_m = glm::length(ctl.position() - reference.back());
@@ -377,7 +367,6 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["path_length_m"] = m.path_length_m;
   j["foot_skate_cm_s"] = m.foot_skate_cm_s;
   j["foot_skate_stance_cm_s"] = m.foot_skate_stance_cm_s;
-  j["foot_skate_contact_cm_s"] = m.foot_skate_contact_cm_s;
   {
     nlohmann::ordered_json by_phase;
     for (int ph = 0; ph < kFootPhaseCount; ++ph)
@@ -390,10 +379,6 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["heading_response_s"] = m.heading_response_s;
   j["speed_response_s"] = m.speed_response_s;
   j["pop_ratio"] = m.pop_ratio;
-  j["joint_speed_peak_ratio"] = m.joint_speed_peak_ratio;
-  j["pop_ticks"] = m.pop_ticks;
-  j["source_joint_speed_peak_mps"] = m.source_joint_speed_peak_mps;
-  j["standing_motion_mm"] = m.standing_motion_mm;
   j["ik_failure_fraction"] = m.ik_failure_fraction;
   j["ik_max_residual_m"] = m.ik_max_residual_m;
   j["leg_collision_ticks"] = m.leg_collision_ticks;

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <numbers>
+
+#include "gait/core/fk.h"
 
 namespace gait {
 namespace {
-
-// A stop ends at a foot's passing frame at least this long ahead at the
-// current rate, so that the cycle slows down over at least this time.
-constexpr float kStopMinSeconds = 0.3f;
 
 float approach(float value, float target, float alpha, float max_step) {
   const float step = std::clamp((target - value) * alpha, -max_step, max_step);
@@ -48,6 +48,27 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   c->settings_ = s;
   const Cycle& cy = c->asset_->cycle();
   c->v0_ = cy.cycle_length() / cy.duration();
+  // Where to stand: the middle of each double-support interval (both feet
+  // down); a clip without double support stands where a foot lands.
+  const int n = cy.frame_count;
+  int found = 0;
+  for (int f = 0; f < n && found < 2; ++f) {
+    auto both = [&](int i) {
+      i = (i % n + n) % n;
+      return cy.phase(Side::kLeft, i) != FootPhase::kFlying &&
+             cy.phase(Side::kRight, i) != FootPhase::kFlying;
+    };
+    if (!both(f) || both(f - 1)) continue;
+    int len = 0;
+    while (len < n && both(f + len)) ++len;
+    c->stand_frames_[found++] = std::fmod(f + 0.5f * (len - 1), static_cast<float>(n));
+  }
+  if (found == 0) {
+    c->stand_frames_[0] = static_cast<float>(c->asset_->timeline(Side::kLeft).support_start);
+    c->stand_frames_[1] = static_cast<float>(c->asset_->timeline(Side::kRight).support_start);
+  } else if (found == 1) {
+    c->stand_frames_[1] = c->stand_frames_[0];
+  }
   c->layout_ = std::make_shared<const PoseLayout>(*c->asset_);
   c->local_.resize(cy.joint_count());
   c->layout_->fill_constant_locals(*c->asset_, c->local_);
@@ -59,33 +80,18 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
 }
 
 void Controller::reset() {
-  // Standing with the left foot brought down beside the right one.
-  u_ = asset_->timeline(Side::kLeft).passing;
+  u_ = stand_frames_[0];
   stand_at_ = u_;
   path_ = {};
   params_ = {0.0f, 0.0f, 0.0f, 1.0f};
   target_ = params_;
   quality_ = 1.0f;
-  rate_scale_ = 0.0f;
+  state_ = LocomotionState::kStanding;
+  for (bool& l : locked_) l = false;
   since_query_ = 1e9f;
   has_stop_target_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
-  const float n = static_cast<float>(asset_->cycle().frame_count);
-  for (int s = 0; s < kSideCount; ++s) {
-    const FootTimeline& t = asset_->timeline(static_cast<Side>(s));
-    memory_[s] = {};
-    memory_[s].swing.end = circular_span(static_cast<float>(t.flight_start), t.swing_end, n);
-  }
-  update_phases();
-  root_ = ::gait::root_transform(asset_->cycle(), params_, path_, u_);
-  // The right foot planted as animated; the left one stands beside it.
-  const FkFoot right = fk_foot_at(*asset_, Side::kRight, params_, path_, u_);
-  memory_[static_cast<int>(Side::kRight)].lock = lock_of(right);
-  memory_[static_cast<int>(Side::kRight)].pinned = true;
-  settle_foot_ = static_cast<int>(Side::kLeft);
-  begin_settle();
-  settled_ = 1.0f;
-  state_ = LocomotionState::kStanding;
+  update_locks();
   compute_pose();
 }
 
@@ -95,71 +101,48 @@ Status Controller::teleport(Vec2 position, float heading) {
   path_.position = position;
   // The world facing is path heading + theta(u) + facing offset.
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
+  for (bool& l : locked_) l = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
-  if (settle_foot_ < 0) {
-    // Walking: nothing holds the feet until each plants again; a foot in
-    // the air follows its animation.
-    for (FootMemory& m : memory_) {
-      m.pinned = false;
-      const float start = m.swing.start, end = m.swing.end;
-      m.swing = {};
-      m.swing.start = start;
-      m.swing.end = end;
-    }
-  }
-  // Stopping or standing: the stand is in root space and moves along.
-  update_phases();
+  update_locks();
   compute_pose();
   return Status::Ok();
 }
 
 float Controller::speed() const {
-  return params_.stride * params_.cadence * v0_ * rate_scale_;
+  return params_.stride * params_.cadence * v0_ * (state_ == LocomotionState::kStanding ? 0.0f : 1.0f);
 }
 
 float Controller::stopping_distance() const {
   const Cycle& c = asset_->cycle();
   const float n = static_cast<float>(c.frame_count);
-  if (state_ == LocomotionState::kStanding || settle_foot_ >= 0) return 0.0f;
-  const float to =
-      state_ == LocomotionState::kStopping ? stand_at_ : next_stand_frame(u_);
-  // The path covers the same frames at any rate: the source root's metres
-  // per frame times the stride.
-  return params_.stride * v0_ / c.fps * circular_span(u_, to, n);
+  const float to_stand = std::min(circular_span(u_, stand_frames_[0], n),
+                                  circular_span(u_, stand_frames_[1], n));
+  return speed() * to_stand / (c.fps * std::max(params_.cadence, 1e-3f));
 }
 
 float Controller::next_stand_frame(float u) const {
-  const Cycle& c = asset_->cycle();
-  const float n = static_cast<float>(c.frame_count);
-  const float least = kStopMinSeconds * std::max(params_.cadence * rate_scale_, 0.0f) * c.fps;
-  const float at[kSideCount] = {asset_->timeline(Side::kLeft).passing,
-                                asset_->timeline(Side::kRight).passing};
-  const float d0 = circular_span(u, at[0], n), d1 = circular_span(u, at[1], n);
-  // The nearer one that leaves room to slow down; else the farther.
-  const bool ok0 = d0 >= least, ok1 = d1 >= least;
-  if (ok0 && ok1) return d0 <= d1 ? at[0] : at[1];
-  if (ok0 != ok1) return ok0 ? at[0] : at[1];
-  return d0 >= d1 ? at[0] : at[1];
-}
-
-void Controller::begin_stop() {
-  state_ = LocomotionState::kStopping;
-  stand_at_ = next_stand_frame(u_);
   const float n = static_cast<float>(asset_->cycle().frame_count);
-  stop_from_ = std::max(circular_span(u_, stand_at_, n), 1e-3f);
-  stop_rate_ = params_.cadence * rate_scale_ * asset_->cycle().fps;
-  // The last step may stretch to reach a stop target, by at most half the
-  // stride it had (0.5 at least, so a slow walk can still arrive). Fixed
-  // for the whole stop: a bound relative to the current stride, refitted
-  // every tick, would compound without limit.
-  stop_stride_limit_ = std::max(1.5f * params_.stride, 0.5f);
+  const float a = circular_span(u, stand_frames_[0], n);
+  const float b = circular_span(u, stand_frames_[1], n);
+  return a <= b ? stand_frames_[0] : stand_frames_[1];
 }
 
-float Controller::stop_rate(float left) const {
-  // A constant deceleration from the rate the stop began with to rest at
-  // the stand frame: rate^2 proportional to the frames left.
-  return stop_rate_ * std::sqrt(std::clamp(left / stop_from_, 0.0f, 1.0f));
+FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParams& p,
+                                float u) const {
+  return fk_lock_at(s, ::gait::root_transform(asset_->cycle(), p, path, u), u);
+}
+
+FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
+  const Cycle& c = asset_->cycle();
+  const int n = c.frame_count;
+  const float w = wrap_frames(u, static_cast<float>(n));
+  const int i0 = std::min(static_cast<int>(w), n - 1);
+  const int i1 = (i0 + 1) % n;
+  const int foot = c.legs.leg(s).foot;
+  const Transform m = lerp(asset_->model(i0)[foot], asset_->model(i1)[foot], w - i0);
+  return {transform_point(root, m.translation), glm::normalize(root.rotation * m.rotation),
+          m.rotation};
 }
 
 void Controller::update_target(Vec2 velocity, float heading) {
@@ -218,21 +201,24 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
   const bool want_stand = speed < settings_.stand_speed;
   if (want_stand) {
-    if (state_ == LocomotionState::kWalking) begin_stop();
-  } else if (state_ != LocomotionState::kWalking) {
-    if (settle_foot_ >= 0) restart_from_stand();  // the stop had ended: step off
+    if (state_ == LocomotionState::kWalking) {
+      state_ = LocomotionState::kStopping;
+      stand_at_ = next_stand_frame(u_);
+      // The last step may stretch to reach a stop target, by at most half
+      // the stride it had (0.5 at least, so a slow walk can still arrive).
+      // Fixed for the whole stop: a bound relative to the current stride,
+      // refitted every tick, would compound without limit.
+      stop_stride_limit_ = std::max(1.5f * params_.stride, 0.5f);
+    }
+  } else {
     state_ = LocomotionState::kWalking;
     has_stop_target_ = false;
   }
   since_query_ += h;
-  if (settle_foot_ >= 0) {
-    // At the stand frame: the other foot comes down, then nothing moves;
-    // the stride is at rest for a clean start.
-    settled_ = std::min(1.0f, settled_ + h / kSettleSeconds);
-    if (settled_ >= 1.0f) state_ = LocomotionState::kStanding;
+  if (state_ == LocomotionState::kStanding) {
+    // Standing still: nothing moves; the stride is at rest for a clean start.
     params_.stride = 0.0f;
     params_.turn = 0.0f;
-    rate_scale_ = 0.0f;
     return;
   }
   if (settings_.mode == ControllerMode::kPlaybackNoRepair) {
@@ -285,28 +271,70 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     if (src > 1e-3f) params_.stride = std::clamp(need / src, 0.0f, stop_stride_limit_);
     target_.stride = params_.stride;
   }
-  // The cycle's rate: the cadence's, eased in from a stand, slowing into a stop.
-  float du;
-  bool arrived = false;
+  float du = h * params_.cadence * c.fps;
   if (state_ == LocomotionState::kStopping) {
     const float left = circular_span(u_, stand_at_, n);
-    du = h * stop_rate(left);
-    rate_scale_ = stop_rate(left) / std::max(params_.cadence * c.fps, 1e-6f);
-    if (du >= left || left < 1e-3f) {
+    if (du >= left) {
       du = left;
-      arrived = true;
+      state_ = LocomotionState::kStanding;
     }
-  } else {
-    rate_scale_ = approach(rate_scale_, 1.0f, alpha, h / settings_.smoothing_time);
-    du = h * params_.cadence * rate_scale_ * c.fps;
   }
   const PathState before = path_;
   const float u_before = u_;
   advance_path(c, params_, u_, u_ + du, &path_);
   u_ = fmod_frames(u_ + du, n);
-  if (arrived) u_ = stand_at_;
-  step_feet(before, u_before, du);
-  if (arrived) begin_settle();
+  if (state_ == LocomotionState::kStanding) u_ = stand_at_;
+  update_locks(before, u_before, du);
+}
+
+unsigned Controller::update_phases() {
+  phases_u_ = u_;  // compute_pose() reuses the phases while u_ stays
+  unsigned planting = 0;
+  for (int s = 0; s < kSideCount; ++s) {
+    const PhaseState ph = phases_[s] = phase_state(*asset_, static_cast<Side>(s), u_);
+    if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding)
+      locked_[s] = false;
+    else if (!locked_[s])
+      planting |= 1u << s;
+  }
+  return planting;
+}
+
+void Controller::plant(int s, FootLock lock) {
+  // Where keep_legs_apart() had pushed the landing foot, if it had (at most
+  // 3 passes of 10 cm), so the foot plants without a jump.
+  lock.position += Vec3(push_[s].x, 0.0f, push_[s].z);
+  locks_[s] = lock;
+  locked_[s] = true;
+}
+
+void Controller::update_locks() {
+  const unsigned planting = update_phases();
+  for (int s = 0; s < kSideCount; ++s)
+    if (planting >> s & 1u) plant(s, fk_lock_at(static_cast<Side>(s), path_, params_, u_));
+}
+
+void Controller::update_locks(const PathState& before, float u_before, float du) {
+  const unsigned planting = update_phases();
+  const float n = static_cast<float>(asset_->cycle().frame_count);
+  for (int s = 0; s < kSideCount; ++s) {
+    if (!(planting >> s & 1u)) continue;
+    const Side side = static_cast<Side>(s);
+    // The lock is the FK foot at the moment Supporting began, which this
+    // step passed `a` frames after u_before: where the Landing goal was
+    // converging to. (The FK foot at u_ instead, up to a tick later, is
+    // further along when the deformation moves the animated foot under the
+    // planted one, as a strafe does.)
+    const float a =
+        circular_span(u_before, static_cast<float>(asset_->timeline(side).support_start), n);
+    if (a <= du) {
+      PathState at = before;
+      advance_path(asset_->cycle(), params_, u_before, u_before + a, &at);
+      plant(s, fk_lock_at(side, at, params_, u_before + a));
+    } else {
+      plant(s, fk_lock_at(side, path_, params_, u_));
+    }
+  }
 }
 
 Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
@@ -329,11 +357,133 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
     for (int i = 0; i < steps; ++i) step(h, desired_velocity, desired_heading);
     r.substeps = steps;
   }
-  tick_seconds_ = dt;
   compute_pose();
-  tick_seconds_ = 0.0f;
   if (report) *report = r;
   return Status::Ok();
+}
+
+void Controller::compute_pose() {
+  const Cycle& c = asset_->cycle();
+  const int j = c.joint_count();
+  // The sampler's scratch: on the stack (hot in cache for every controller a
+  // thread ticks) unless the skeleton is large.
+  alignas(16) float stack_scratch[16 * kStackJoints];
+  const std::span<float> scratch =
+      j <= kStackJoints ? std::span<float>(stack_scratch, pose_scratch_floats(j))
+                        : std::span<float>(fk_scratch_);
+  PoseSamplingJob sample;
+  sample.asset = asset_;
+  sample.layout = layout_.get();
+  sample.frame = u_;
+  sample.local = local_;
+  sample.model = model_;
+  sample.scratch = scratch;
+  if (!sample.run().ok()) return;  // u_ stays in [0, N): cannot fail
+  root_ = ::gait::root_transform(c, params_, path_, u_);
+  const Transform inv_root = inverse(root_);
+
+  LegPose fk[kSideCount];
+  FootGoalInput in[kSideCount];
+  for (int s = 0; s < kSideCount; ++s) {
+    const Side side = static_cast<Side>(s);
+    const LegJoints& l = c.legs.legs[s];
+    const LegGeometry& g = asset_->leg(side);
+    fk[s].upper = model_[l.upper];
+    fk[s].lower = model_[l.lower];
+    fk[s].foot = model_[l.foot];
+    fk[s].tip = g.tip != kNoJoint ? model_[g.tip].translation : model_[l.foot].translation;
+    in[s].phase = phases_u_ == u_ ? phases_[s] : phase_state(*asset_, side, u_);
+    if (in[s].phase.phase == FootPhase::kFlying) {
+      // A Flying foot's goal is its FK pose (foot_target() reads no lock):
+      // the FK foot stands in, nothing is sampled.
+      in[s].lock = {model_[l.foot].translation, model_[l.foot].rotation, model_[l.foot].rotation};
+    } else {
+      FootLock lock;
+      if (in[s].phase.phase == FootPhase::kLanding) {
+        // Predict where the foot will plant: the FK foot at the start of
+        // Supporting, with the parameters held.
+        PathState ahead = path_;
+        advance_path(c, params_, u_, u_ + in[s].phase.frames_to_support, &ahead);
+        lock = fk_lock_at(side, ahead, params_, u_ + in[s].phase.frames_to_support);
+      } else if (locked_[s]) {
+        lock = locks_[s];
+      } else {
+        lock = fk_lock_at(side, root_, u_);  // root_ is the root at (path_, u_)
+      }
+      // Into root space, where the pose lives.
+      in[s].lock = {transform_point(inv_root, lock.position),
+                    glm::normalize(inv_root.rotation * lock.rotation), lock.source_rotation};
+    }
+    in[s].fk_source_rotation = model_[l.foot].rotation;
+    in[s].tip_local = g.tip != kNoJoint
+                          ? glm::conjugate(model_[l.foot].rotation) *
+                                (model_[g.tip].translation - model_[l.foot].translation)
+                          : Vec3(0.0f);
+  }
+  if (settings_.mode != ControllerMode::kGait) {
+    // Baselines: the feet are whatever the (deformed) animation does.
+    for (int s = 0; s < kSideCount; ++s) {
+      const LegJoints& l = c.legs.legs[s];
+      FootState& fs = feet_[s];
+      fs.phase = in[s].phase.phase;
+      fs.locked = false;
+      fs.ankle_position = transform_point(root_, model_[l.foot].translation);
+      fs.ik_residual = 0.0f;
+    }
+    return;
+  }
+  const QualitySettings& set = asset_->settings();
+  const float max_drop = set.max_pelvis_drop * (asset_->leg(Side::kLeft).upper_length +
+                                                asset_->leg(Side::kLeft).lower_length);
+  LegRepair rep;
+  if (!repair_legs(fk, in, set.soft_ik_start, max_drop, Vec3(0.0f, 0.0f, 1.0f), &rep).ok()) {
+    // Degenerate legs: keep the animated pose rather than emit garbage.
+    rep = {};
+    for (int s = 0; s < kSideCount; ++s) {
+      const LegJoints& l = c.legs.legs[s];
+      rep.leg[s].upper_rotation = model_[l.upper].rotation;
+      rep.leg[s].lower_rotation = model_[l.lower].rotation;
+      rep.leg[s].foot_rotation = model_[l.foot].rotation;
+    }
+  }
+  // keep_legs_apart() moves only the leg leg_to_move() names; with both
+  // feet alike (double support) it only measures, and when no pair of
+  // capsules is closer than the clearance it changes nothing either: skip it
+  // then (legs_clear() gives the same answer).
+  const int swing = leg_to_move(in);
+  float radii[kSideCount][3];
+  for (int s = 0; s < kSideCount; ++s) asset_->leg(static_cast<Side>(s)).radii(radii[s]);
+  if (swing < 0 || legs_clear(fk, rep, radii, swing, settings_.leg_clearance)) {
+    for (Vec3& p : push_) p = Vec3(0.0f);
+  } else {
+    // Keep the swinging leg clear of the planted one through parameter
+    // changes (fk[] holds the legs as lowered by the pelvis drop).
+    FootTarget before[kSideCount] = {rep.goal[0], rep.goal[1]};
+    keep_legs_apart(fk, in, radii, settings_.leg_clearance, 3, set.soft_ik_start,
+                    Vec3(0.0f, 0.0f, 1.0f), &rep);
+    // A Landing foot plants where it was pushed to (update_locks()).
+    for (int s = 0; s < kSideCount; ++s)
+      push_[s] = root_.rotation * (rep.goal[s].position - before[s].position);
+  }
+  // Lower the body by the pelvis drop and write the solved legs.
+  LegWriteJob write;
+  write.asset = asset_;
+  write.layout = layout_.get();
+  write.legs = rep.leg;
+  write.pelvis_drop = rep.pelvis_drop > 0.0f ? rep.pelvis_drop : 0.0f;
+  write.local = local_;
+  write.model = model_;
+  write.scratch = scratch;
+  if (!write.run().ok()) return;  // the spans and layout are the sampler's: cannot fail
+  for (int s = 0; s < kSideCount; ++s) {
+    const LegJoints& l = c.legs.legs[s];
+    FootState& fs = feet_[s];
+    fs.phase = in[s].phase.phase;
+    fs.locked = locked_[s];
+    fs.lock_position = locks_[s].position;
+    fs.ankle_position = transform_point(root_, model_[l.foot].translation);
+    fs.ik_residual = rep.leg[s].residual;
+  }
 }
 
 }  // namespace gait

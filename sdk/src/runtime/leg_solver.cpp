@@ -15,27 +15,39 @@
 namespace gait {
 namespace {
 
-// Over the first kDepartEase of Departing the foot eases from the
-// Supporting pose into the animation's heel rise, so the goal leaves the
-// lock with zero velocity.
+// Departing (toe-off) shape; see departing_target(). Fractions are of the
+// Departing phase's progress, heights in metres.
+// Over the first kDepartEase the foot eases from the Supporting pose into the
+// animation's heel rise, so the goal leaves the lock with zero velocity.
 constexpr float kDepartEase = 0.25f;
+// The planted toe is released as the animation lifts it: the release starts
+// when the FK toe is kToeLiftStart above the locked toe and is complete
+// kToeLiftSpan higher (a toe joint sits a few cm above the sole, and at the
+// lock the toe may not be fully down yet, so "lifted" is taken with margin).
+constexpr float kToeLiftStart = 0.01f;
+constexpr float kToeLiftSpan = 0.03f;
+// Whatever the toe does, the foot rejoins FK by the end of Departing: the
+// release is forced over progress [kDepartForceFrom, 1]. Later means less
+// skate (the toe is higher when the planted-to-FK gap is crossed) but a
+// faster catch-up of that gap, i.e. larger joint accelerations (pops); 0.7
+// keeps the path-following suite's pops at or below those of a release over
+// the whole second half of Departing.
+constexpr float kDepartForceFrom = 0.7f;
+
 float smoothstep(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
   return x * x * (3.0f - 2.0f * x);
 }
 
-Vec3 horizontal(Vec3 v) { return {v.x, 0.0f, v.z}; }
-
 // Departing: the toe stays where it was planted (horizontally) while the
-// foot turns about it as the animation raises the heel, and the toe follows
-// the animation's height. The foot's rotation (heel rise, plus the yaw the
-// body turned since the lock) blends into FK over the phase, so a turning
-// body pivots the planted foot on its toe instead of sliding it. The toe is
-// held to the end; at toe-off the offset from the animation is carried
-// through the air (SwingPlan). Every weight is a smoothstep with zero slope
-// at both ends: the goal is continuous in position and velocity with
-// Supporting (p = 0) and with the swing (p = 1, where the plan starts from
-// the held toe, not moving).
+// foot turns about it as the animation raises the heel; the toe follows the
+// animation's height. The planted-to-FK offset of the toe is released when
+// the animation lifts the toe (or Departing is nearly over), and the foot's
+// rotation (heel rise, plus the yaw the body turned since the lock) blends
+// into FK over the whole phase, so a turning body pivots the planted foot on
+// its toe instead of sliding it. Every weight is a smoothstep with zero
+// slope at both ends: the goal is continuous in position and velocity with
+// Supporting (p = 0) and with Flying (p = 1, where it is exactly FK).
 FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk_source_rotation,
                             const FootLock& lock, const Vec3& tip_local) {
   // The foot's own rotation since the lock (the heel rise), replayed on the
@@ -46,7 +58,14 @@ FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk
   const Quat rot = nlerp(pivot_rot, fk.rotation, smoothstep(progress));
   const Vec3 locked_toe = lock.position + lock.rotation * tip_local;
   const Vec3 fk_toe = fk.position + fk.rotation * tip_local;
-  const Vec3 toe(locked_toe.x, locked_toe.y + (fk_toe.y - locked_toe.y) * ease, locked_toe.z);
+  // The held toe: planted horizontally, at the animation's height.
+  const Vec3 held_toe(locked_toe.x, locked_toe.y + (fk_toe.y - locked_toe.y) * ease,
+                      locked_toe.z);
+  const float lifted =
+      ease * smoothstep((fk_toe.y - locked_toe.y - kToeLiftStart) / kToeLiftSpan);
+  const float forced = smoothstep((progress - kDepartForceFrom) / (1.0f - kDepartForceFrom));
+  const float release = 1.0f - (1.0f - lifted) * (1.0f - forced);
+  const Vec3 toe = held_toe + (fk_toe - held_toe) * release;
   return {toe - rot * tip_local, rot};
 }
 
@@ -76,132 +95,30 @@ PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
     case FootPhase::kDeparting:
       st.progress = progress(t.depart_start, t.flight_start);
       break;
-    case FootPhase::kFlying: {
+    case FootPhase::kFlying:
       st.progress = progress(t.flight_start, t.stance_start);
       st.frames_to_support = circular_span(w, static_cast<float>(t.support_start), n);
-      st.frames_to_landing = circular_span(w, static_cast<float>(t.stance_start), n);
-      // Measured from the flight's start, so the cycle's seam does not cut it.
-      const float into = circular_span(static_cast<float>(t.flight_start), w, n);
-      const float we = circular_span(static_cast<float>(t.flight_start), t.swing_end, n);
-      const float flying = circular_span(static_cast<float>(t.flight_start),
-                                         static_cast<float>(t.stance_start), n);
-      st.swing_frames = we;
-      st.frames_into_swing = into;
-      st.flying_frames = flying;
-      if (into < we) {
-        st.air = AirStage::kSwinging;
-        st.air_progress = we > 0.0f ? into / we : 1.0f;
-      } else {
-        st.air = AirStage::kReaching;
-        st.air_progress = flying > we ? std::min(1.0f, (into - we) / (flying - we)) : 1.0f;
-      }
       break;
-    }
   }
   st.progress = std::clamp(st.progress, 0.0f, 1.0f);
   return st;
 }
 
-Vec3 swing_offset(const SwingPlan& plan, float frames_into_swing) {
-  const float d = plan.end - plan.start;
-  if (!(d > 1e-4f)) return plan.to;
-  const float t = std::clamp((frames_into_swing - plan.start) / d, 0.0f, 1.0f);
-  // Cubic Hermite: position and rate (per frame) at both ends.
-  const float t2 = t * t, t3 = t2 * t;
-  const float h00 = 2.0f * t3 - 3.0f * t2 + 1.0f;
-  const float h10 = t3 - 2.0f * t2 + t;
-  const float h01 = -2.0f * t3 + 3.0f * t2;
-  const float h11 = t3 - t2;
-  return plan.from * h00 + plan.from_rate * (h10 * d) + plan.to * h01 + plan.to_rate * (h11 * d);
-}
-
-Quat swing_rotation(const SwingPlan& plan, float frames_into_swing) {
-  const float d = plan.end - plan.start;
-  const float t = d > 1e-4f ? (frames_into_swing - plan.start) / d : 1.0f;
-  return nlerp(plan.from_rotation, Quat(1.0f, 0.0f, 0.0f, 0.0f), smoothstep(t));
-}
-
-void swing_from_held_toe(const FootLock& lock, const Vec3& tip_local, const FkFoot& fk,
-                         SwingPlan* plan) {
-  const Vec3 held = lock.position + lock.rotation * tip_local;
-  plan->start = 0.0f;
-  plan->from = horizontal(held - fk.toe);
-  plan->from_rate = Vec3(0.0f);
-  plan->from_rotation = Quat(1.0f, 0.0f, 0.0f, 0.0f);
-}
-
-Vec3 landing_offset(const FootLock& lock, const FkFoot& fk) {
-  return horizontal(lock.position - fk.ankle);
-}
-
-FkFoot fk_foot_at(const MotionAsset& asset, Side s, const DeformParams& p, const PathState& path,
-                  float u) {
-  const Cycle& c = asset.cycle();
-  const int n = c.frame_count;
-  const float w = wrap_frames(u, static_cast<float>(n));
-  const int i0 = std::min(static_cast<int>(w), n - 1);
-  const int i1 = (i0 + 1) % n;
-  const float t = w - i0;
-  const int foot = c.legs.leg(s).foot;
-  const int tip = asset.leg(s).tip != kNoJoint ? asset.leg(s).tip : foot;
-  const Transform root = root_transform(c, p, path, u);
-  const Transform m = lerp(asset.model(i0)[foot], asset.model(i1)[foot], t);
-  const Vec3 a = asset.model(i0)[tip].translation, b = asset.model(i1)[tip].translation;
-  FkFoot f;
-  f.ankle = transform_point(root, m.translation);
-  f.toe = transform_point(root, a + (b - a) * t);
-  f.rotation = glm::normalize(root.rotation * m.rotation);
-  f.source_rotation = m.rotation;
-  return f;
-}
-
-FkFoot fk_foot_ahead(const MotionAsset& asset, Side s, const DeformParams& p, PathState path,
-                     float u0, float u) {
-  advance_path(asset.cycle(), p, u0, u, &path);
-  return fk_foot_at(asset, s, p, path, u);
-}
-
-FootLock lock_of(const FkFoot& fk) { return {fk.ankle, fk.rotation, fk.source_rotation}; }
-
-FootLock plant_lock(const FkFoot& at_landing, const FkFoot& at_support) {
-  FootLock lock = lock_of(at_support);
-  lock.position = at_landing.ankle + (at_support.ankle - at_landing.ankle) * kPlantAt;
-  return lock;
-}
-
-Vec3 tip_in_foot(const MotionAsset& asset, Side s, int frame) {
-  const int tip = asset.leg(s).tip;
-  if (tip == kNoJoint) return Vec3(0.0f);
-  const int n = asset.cycle().frame_count;
-  const auto m = asset.model(((frame % n) + n) % n);
-  const Transform& foot = m[asset.cycle().legs.leg(s).foot];
-  return glm::conjugate(foot.rotation) * (m[tip].translation - foot.translation);
-}
-
-FootTarget foot_target(const FootGoalInput& in, const FootTarget& fk) {
-  const PhaseState& ph = in.phase;
-  const FootLock& lock = in.lock;
-  if (ph.phase == FootPhase::kFlying && in_swing(in.swing, ph.frames_into_swing)) {
-    const Vec3 offset = swing_offset(in.swing, ph.frames_into_swing);
-    const Quat turn = swing_rotation(in.swing, ph.frames_into_swing);
-    return {fk.position + offset, glm::normalize(turn * fk.rotation)};
-  }
-  if (!in.pinned) return fk;  // nothing holds the foot (after a teleport)
+FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
+                       const Quat& fk_source_rotation, const FootLock& lock,
+                       const Vec3& tip_local) {
   switch (ph.phase) {
     case FootPhase::kFlying:
-      // Reaching: coming down as animated, offset to land on the lock.
-      return {fk.position + in.landing_offset, fk.rotation};
+      return fk;
     case FootPhase::kSupporting:
       return {lock.position, lock.rotation};
     case FootPhase::kLanding: {
-      // The heel is down: the ankle stays where it plants (horizontally)
-      // as the foot settles, its height and rotation settling as animated.
       const float w = smoothstep(ph.progress);
-      return {Vec3(lock.position.x, fk.position.y, lock.position.z),
+      return {fk.position + (lock.position - fk.position) * w,
               nlerp(fk.rotation, lock.rotation, w)};
     }
     case FootPhase::kDeparting:
-      return departing_target(ph.progress, fk, in.fk_source_rotation, lock, in.tip_local);
+      return departing_target(ph.progress, fk, fk_source_rotation, lock, tip_local);
   }
   return fk;
 }
@@ -290,7 +207,8 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
   // Goals come from the animation as it stands on the ground: a drop of the
   // pelvis lowers the body, not where the feet should be.
   for (int s = 0; s < kSideCount; ++s)
-    out->goal[s] = foot_target(in[s], {fk[s].foot.translation, fk[s].foot.rotation});
+    out->goal[s] = foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
+                               in[s].fk_source_rotation, in[s].lock, in[s].tip_local);
   float drop = 0.0f;
   if (max_drop > 0.0f) {
     for (int s = 0; s < kSideCount; ++s)
@@ -352,13 +270,7 @@ int leg_to_move(const FootGoalInput in[kSideCount]) {
 float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                       const float radii[kSideCount][3], float clearance, int iterations,
                       float soft_start, const Vec3& forward, LegRepair* rep) {
-  return keep_leg_apart(fk, leg_to_move(in), radii, clearance, iterations, soft_start, forward,
-                        rep);
-}
-
-float keep_leg_apart(const LegPose fk[kSideCount], int swing, const float radii[kSideCount][3],
-                     float clearance, int iterations, float soft_start, const Vec3& forward,
-                     LegRepair* rep) {
+  const int swing = leg_to_move(in);
   // Both planted, or both free: nothing to push against (report the gap).
   if (swing < 0) return leg_gap(fk, *rep, radii, 0).separation;
   LegGap g = leg_gap(fk, *rep, radii, swing);

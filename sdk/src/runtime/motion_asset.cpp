@@ -7,7 +7,6 @@
 
 #include "gait/core/fk.h"
 #include "gait/runtime/capsule.h"
-#include "foot_timing.h"
 
 namespace gait {
 namespace {
@@ -113,7 +112,6 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
     for (int k = 0; k < j; ++k)
       if (c.skeleton.is_descendant(k, l.upper)) a->leg_chains_[s].push_back(k);
   }
-  derive_foot_timing(c, a->model_, a->legs_, a->timelines_, a->stands_);
   // The continuity reference: the source's own largest per-frame turn of
   // each leg segment, in the root frame.
   auto segment_points = [&](int f, int s, Vec3 pts[4]) {

@@ -107,31 +107,17 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
   // before (for locks of feet planted at the start), the two measured
   // cycles, and one after (for locks predicted during Landing).
   thread_local std::vector<Transform> roots;
-  thread_local std::vector<PathState> paths;
   roots.resize(static_cast<size_t>(4 * n));
-  paths.resize(static_cast<size_t>(4 * n));
   PathState path;
   for (int k = 0; k < 4 * n; ++k) {
-    paths[k] = path;
     roots[k] = root_transform(c, p, path, static_cast<float>(k % n));
     advance_path(c, p, static_cast<float>(k), static_cast<float>(k + 1), &path);
   }
-  // The animated foot at simulation frame u (fractional; cycle frame u mod N).
-  auto fk_at = [&](Side side, float u) {
-    const int k = std::clamp(static_cast<int>(std::floor(u)), 0, 4 * n - 1);
-    return fk_foot_ahead(a, side, p, paths[k], static_cast<float>(k), u);
+  auto lock_at = [&](int k, const LegJoints& l) {
+    const Transform& m = a.model(k % n)[l.foot];
+    return FootLock{transform_point(roots[k], m.translation), roots[k].rotation * m.rotation,
+                    m.rotation};
   };
-
-  // The lock of the stance whose Supporting starts at simulation frame ks,
-  // as the controller makes it (plant_lock()).
-  auto lock_at = [&](Side side, int ks) {
-    const FootTimeline& t = a.timeline(side);
-    const int settle = (((t.support_start - t.stance_start) % n) + n) % n;
-    return plant_lock(fk_at(side, static_cast<float>(ks - settle)), fk_at(side, static_cast<float>(ks)));
-  };
-  // The swing plan of each foot, for the window that opened at `plan_at`.
-  SwingPlan plans[kSideCount];
-  float plan_at[kSideCount] = {-1.0f, -1.0f};
 
   float ik_error = 0.0f, drift = 0.0f, excess = -1e9f, min_sep = 1e9f;
   const float max_drop = set.max_pelvis_drop * (a.leg(Side::kLeft).upper_length +
@@ -154,36 +140,16 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
       fk[s].foot = root * model[l.foot];
       fk[s].tip = g.tip != kNoJoint ? transform_point(root, model[g.tip].translation)
                                     : fk[s].foot.translation;
-      const PhaseState ph = in[s].phase = phase_state(a, side, static_cast<float>(k));
-      // The lock of this stance: where its Supporting starts, behind
-      // (Supporting, Departing) or ahead (Flying, Landing).
-      const FootTimeline& t = a.timeline(side);
-      const int behind = k - (((k - t.support_start) % n) + n) % n;
-      const int ahead = k + static_cast<int>(std::lround(ph.frames_to_support));
-      // Where that Landing starts (ahead), and where this flight began.
-      const int landing = ahead - (((t.support_start - t.stance_start) % n) + n) % n;
-      if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding) {
-        const FootLock next = lock_at(side, ahead);
-        in[s].lock = next;
-        in[s].landing_offset = landing_offset(next, fk_at(side, static_cast<float>(landing)));
-        if (ph.phase == FootPhase::kFlying && ph.air == AirStage::kSwinging) {
-          // From the toe held at toe-off to the landing offset.
-          const int off = k - static_cast<int>(std::lround(ph.frames_into_swing));
-          if (plan_at[s] != static_cast<float>(off)) {
-            plan_at[s] = static_cast<float>(off);
-            const int left = off - (((off - t.support_start) % n) + n) % n;
-            swing_from_held_toe(lock_at(side, left), tip_in_foot(a, side, t.flight_start),
-                                fk_at(side, static_cast<float>(off)), &plans[s]);
-            plans[s].end = ph.swing_frames;
-            plans[s].to = in[s].landing_offset;
-            plans[s].to_rate = Vec3(0.0f);
-          }
-          in[s].swing = plans[s];
-        }
-      } else {
-        in[s].lock = lock_at(side, behind);
+      in[s].phase = phase_state(a, side, static_cast<float>(k));
+      // The lock: the FK foot where this stance's Supporting starts.
+      int ks = k;
+      if (in[s].phase.phase == FootPhase::kLanding) {
+        ks = k + static_cast<int>(std::lround(in[s].phase.frames_to_support));
+      } else if (in[s].phase.phase != FootPhase::kFlying) {
+        const int t = a.timeline(side).support_start;
+        ks = k - (((k - t) % n) + n) % n;
       }
-      in[s].ankle_clearance = model[l.foot].translation.y - a.stand(side).lowest_ankle;
+      in[s].lock = lock_at(ks, l);
       const Transform& src_foot = model[l.foot];
       in[s].fk_source_rotation = src_foot.rotation;
       in[s].tip_local = g.tip != kNoJoint ? glm::conjugate(src_foot.rotation) *

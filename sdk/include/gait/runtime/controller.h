@@ -65,34 +65,12 @@ struct ControllerSettings {
   float leg_clearance = 0.02f;
 };
 
-// kStopping: finishing the last step (slowing down), then bringing the
-// other foot down beside the planted one; kStanding: both feet planted under
-// the hips, nothing moves.
 enum class LocomotionState { kWalking, kStopping, kStanding };
 
-// Which part of a foot holds it to the world.
-enum class FootContact : uint8_t {
-  kNone = 0,       // in the air, or free (after a teleport)
-  kHeel = 1,       // Landing: the heel down, the foot settling about it
-  kWholeFoot = 2,  // Supporting, and standing
-  kToe = 3,        // Departing and lifting: the toe down, the heel risen
-};
-const char* foot_contact_name(FootContact c);  // "none", "heel", "foot", "toe"
-
 struct FootState {
-  FootPhase phase = FootPhase::kFlying;  // standing: kSupporting
-  // Pinned to the world now: the heel, the whole foot or the toe holds the
-  // foot where it was planted (contact_part says which).
-  bool locked = false;
-  FootContact contact_part = FootContact::kNone;
-  // How much the foot bears on the ground, 0..1, for engines that blend a
-  // foot IK of their own: rises through Landing, 1 from Supporting to
-  // toe-off, falls to 0 as the toe lifts.
-  float contact = 0.0f;
-  // The contact point on the ground (world, y = 0) under the part that
-  // holds the foot: the ankle's for the heel, the middle of ankle and toe for
-  // the whole foot, the toe's for the toe. Valid when locked.
-  Vec3 lock_position{0.0f};
+  FootPhase phase = FootPhase::kFlying;
+  bool locked = false;        // planted in the world
+  Vec3 lock_position{0.0f};   // world, valid when locked
   Vec3 ankle_position{0.0f};  // world, after repair
   float ik_residual = 0.0f;   // m the ankle misses its goal by
 };
@@ -144,50 +122,34 @@ class Controller {
 
   // Back to the start: standing at the origin facing +Z.
   void reset();
-  // Moves the character without walking there. A walking character's feet
-  // unlock until each plants again; a standing one stands there.
+  // Moves the character (standing or not) without walking there; feet unlock.
   Status teleport(Vec2 position, float heading);
 
  private:
   Controller() = default;
   void step(float h, Vec2 velocity, float heading);
   void update_target(Vec2 velocity, float heading);
-  // Stopping: where the stop ends, and how fast the cycle slows into it.
-  void begin_stop();
-  float stop_rate(float left) const;  // frames per second with `left` frames to go
   // The facing offset is tried as asked and halved up to this many times
   // (update_target()); each try has its own query context.
   static constexpr int kFacingRetries = 6;
   ParamIndex::Context queries_[kFacingRetries];
 
-  // What each foot remembers from one tick to the next (world space).
-  struct FootMemory {
-    FootLock lock;       // the planted foot of this stance (pinned)
-    bool pinned = false;
-    Vec3 landing_offset{0.0f};  // reaching and Landing (leg_solver.h)
-    SwingPlan swing;     // the start of its swing (to and to_rate are made each tick)
-  };
-  FootMemory memory_[kSideCount];
-  // The feet's phases at u_ (and so at phases_u_), for compute_pose().
-  void update_phases();
-  // Events of a step from (before, u_before) by du frames: a foot that left
-  // the ground starts its swing plan from the toe it held; a foot whose
-  // swing ended decides where it will plant.
-  void step_feet(const PathState& before, float u_before, float du);
-  void open_swing(int s, const PathState& at, float u);
-  void close_swing(int s, const PathState& at, float u);
-  // Where foot s will plant, from the path `at` at phase u with the
-  // parameters held, and the landing offset that takes it there.
-  void predict_landing(int s, const PathState& at, float u, FootLock* lock, Vec3* offset) const;
-  // The goal input of foot s now (in world space); fk_* are the animated
-  // foot's now.
-  FootGoalInput goal_input(int s, const Transform& fk_foot, const Vec3& tip_local) const;
-  // Standing: the goal of each foot (world), and the settling of the foot
-  // brought down beside the planted one.
-  void begin_settle();
-  void restart_from_stand();
-  FootTarget stand_goal(int s) const;
+  // The feet's phases at u_; a foot that is Supporting or Departing and not
+  // yet locked gets bit s of the result (it plants now).
+  unsigned update_phases();
+  // Plants foot s at `lock` (plus the push keep_legs_apart() gave it).
+  void plant(int s, FootLock lock);
+  // Phases and locks at u_: a foot that plants locks where its FK foot is
+  // now (reset, teleport).
+  void update_locks();
+  // Phases and locks after a step from (before, u_before) by du frames: a
+  // foot whose Supporting began within the step locks where its FK foot was
+  // then.
+  void update_locks(const PathState& before, float u_before, float du);
   void compute_pose();
+  FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
+  // The same with the root transform at (path, u) already at hand.
+  FootLock fk_lock_at(Side s, const Transform& root, float u) const;
   float next_stand_frame(float u) const;
   static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
@@ -195,6 +157,7 @@ class Controller {
   const MotionAsset* asset_ = nullptr;
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
+  float stand_frames_[2] = {0.0f, 0.0f};
   std::shared_ptr<const PoseLayout> layout_;  // of asset_'s cycle (immutable)
   // State.
   float u_ = 0.0f;
@@ -203,28 +166,13 @@ class Controller {
   DeformParams target_;
   float quality_ = 1.0f;
   LocomotionState state_ = LocomotionState::kStanding;
-  float stand_at_ = 0.0f;      // the frame the stop ends on
-  float stop_from_ = 0.0f;     // frames to go when the stop began ...
-  float stop_rate_ = 0.0f;     // ... and the cycle's rate then (frames/s)
-  // The cycle plays at cadence * rate_scale_: 1 walking, eased in from 0 at
-  // a start, slowing to 0 into a stop.
-  float rate_scale_ = 0.0f;
-  // How long the foot brought down beside the other takes (s).
-  static constexpr float kSettleSeconds = 0.3f;
-  // The settling foot (brought down beside the other; -1: none), how far it
-  // is (0..1), and where its goal was (world) when it began.
-  int settle_foot_ = -1;
-  float settled_ = 0.0f;
-  FootTarget settle_from_;
-  // Standing: each foot's goal in root space (the root does not move).
-  FootTarget stand_[kSideCount];
+  float stand_at_ = 0.0f;
+  bool locked_[kSideCount] = {false, false};
+  FootLock locks_[kSideCount];
+  // The feet's phases at u = phases_u_, from update_locks(), for compute_pose().
   PhaseState phases_[kSideCount];
   float phases_u_ = -1.0f;
   Vec3 push_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};  // keep_legs_apart's, world (last pose)
-  // How fast (m/s) the push may change, and the tick compute_pose() ends
-  // (0 outside a tick: reset and teleport do not move it).
-  static constexpr float kPushSpeed = 1.0f;
-  float tick_seconds_ = 0.0f;
   Outcome last_query_{};  // turn rate and facing offset of the last query
   float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};

@@ -20,11 +20,6 @@ enum class FootPhase : uint8_t {
   kDeparting = 3,   // last part of contact, the heel rises
 };
 inline constexpr int kFootPhaseCount = 4;
-
-// A foot point (ankle or toe) within this height (m) of its lowest counts as
-// near the ground: the H of the soft-weighted foot skate. The foot repair
-// moves a foot off its animation only while it is higher.
-inline constexpr float kNearGround = 0.033f;
 const char* foot_phase_name(FootPhase phase);  // "Flying", "Landing", ...
 
 struct Cycle {

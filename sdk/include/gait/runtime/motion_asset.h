@@ -76,26 +76,6 @@ struct FootTimeline {
   int support_start = 0;     // first Supporting frame
   int depart_start = 0;      // first Departing frame
   int flight_start = 0;      // first Flying frame
-  // Where the swing window closes (fractional frame, circular, within
-  // Flying): from Flying's start until then the foot repair carries the
-  // offset between the planted and the animated foot over to where the foot
-  // will plant (leg_solver.h); it is the last moment ankle and toe are both
-  // more than kNearGround above their lowest in the cycle, so the foot comes
-  // down as animated. At least a quarter of Flying after its start.
-  float swing_end = 0.0f;
-  // Where the ankle passes the other foot's (within Flying), or the frame
-  // nearest it at which the other foot is Supporting: the frame a stop ends
-  // on, with this foot brought down beside the other.
-  float passing = 0.0f;
-};
-
-// Per foot, how it stands still (root space): beside the other foot, at the
-// lateral place and height of its own stance, facing as in its stance.
-struct FootStand {
-  Vec3 ankle{0.0f};  // x: lateral as in its stance; y: its stance height; z: 0
-  Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
-  float lowest_ankle = 0.0f;  // lowest heights (m, root space) in the cycle
-  float lowest_tip = 0.0f;    //   of the ankle and of the foot's tip
 };
 
 class MotionAsset {
@@ -117,7 +97,6 @@ class MotionAsset {
   }
   const LegGeometry& leg(Side s) const { return legs_[static_cast<int>(s)]; }
   const FootTimeline& timeline(Side s) const { return timelines_[static_cast<int>(s)]; }
-  const FootStand& stand(Side s) const { return stands_[static_cast<int>(s)]; }
   // Joints below each upper leg (inclusive), in topological order: what IK
   // changes and FK must refresh.
   std::span<const int> leg_chain(Side s) const { return leg_chains_[static_cast<int>(s)]; }
@@ -141,7 +120,6 @@ class MotionAsset {
   std::vector<Transform> model_;
   LegGeometry legs_[kSideCount];
   FootTimeline timelines_[kSideCount];
-  FootStand stands_[kSideCount];
   std::vector<int> leg_chains_[kSideCount];
   int valid_count_ = 0;
   float source_turn_[kSideCount][3] = {};
