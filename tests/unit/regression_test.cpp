@@ -1,4 +1,4 @@
-// Regression tests for what the fuzz harnesses (tests/fuzz/, issue #8) found.
+// Regression tests for what the fuzz harnesses (tests/fuzz/) found.
 // Each test is one finding: the input (built here from the frozen asset, so
 // the test needs no fuzz build), what used to happen, and what must happen
 // now. docs/fuzz-findings.md lists the same inputs with their messages.
