@@ -1,4 +1,4 @@
-// Benchmarks of the bake and the run time (issues 3 and 4). Run with
+// Benchmarks of the bake and the run time. Run with
 // `cmake --build --preset default --target bench`; results go to
 // build/default/bench/gait_bench.json.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Controller and PathFollower: inputs, standing, teleport (issues 4 and 8).
+// Controller and PathFollower: inputs, standing, teleport.
 #include <gtest/gtest.h>
 
 #include <cmath>
