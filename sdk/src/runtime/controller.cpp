@@ -22,9 +22,12 @@ bool finite2(const Vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 
 }  // namespace
 
-Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const ParamIndex> index,
-                                                       const ControllerSettings& s) {
-  if (!index) return Status{StatusCode::kInvalidArgument, "controller: the ParamIndex is null"};
+Status validate(const ControllerSettings& s) {
+  if (s.root_motion != RootMotion::kPelvis && s.root_motion != RootMotion::kPath)
+    return Status{StatusCode::kInvalidArgument, "controller settings: root_motion is not a RootMotion"};
+  if (s.mode != ControllerMode::kGait && s.mode != ControllerMode::kPlaybackNoRepair &&
+      s.mode != ControllerMode::kDeformNoRepair)
+    return Status{StatusCode::kInvalidArgument, "controller settings: mode is not a ControllerMode"};
   const float pos[] = {s.turn_gain, s.max_turn_rate, s.smoothing_time, s.stride_rate,
                        s.turn_rate, s.facing_rate, s.cadence_rate, s.max_substep,
                        s.max_tick, s.requery_interval};
@@ -42,7 +45,16 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   if (!(s.max_substep >= 1e-3f && s.max_substep <= 1.0f && s.max_tick <= 10.0f))
     return Status{StatusCode::kInvalidArgument,
                   "controller settings: max_substep must be 0.001..1 s and max_tick <= 10 s"};
-  std::unique_ptr<Controller> c(new Controller());
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const ParamIndex> index,
+                                                       const ControllerSettings& s,
+                                                       std::pmr::memory_resource* memory) {
+  if (!index) return Status{StatusCode::kInvalidArgument, "controller: the ParamIndex is null"};
+  if (!memory) return Status{StatusCode::kInvalidArgument, "controller: the memory resource is null"};
+  GAIT_RETURN_IF_ERROR(validate(s));
+  std::unique_ptr<Controller> c(new (memory) Controller(memory));
   c->index_ = std::move(index);
   c->asset_ = &c->index_->asset();
   c->settings_ = s;
@@ -69,7 +81,8 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   } else if (found == 1) {
     c->stand_frames_[1] = c->stand_frames_[0];
   }
-  c->layout_ = std::make_shared<const PoseLayout>(*c->asset_);
+  c->layout_ = std::allocate_shared<const PoseLayout>(
+      std::pmr::polymorphic_allocator<PoseLayout>(memory), *c->asset_, memory);
   c->local_.resize(cy.joint_count());
   c->layout_->fill_constant_locals(*c->asset_, c->local_);
   if (cy.joint_count() > kStackJoints)
@@ -80,6 +93,7 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
 }
 
 void Controller::reset() {
+  body_lag_ = Vec2(0.0f);
   u_ = stand_frames_[0];
   stand_at_ = u_;
   path_ = {};
@@ -93,6 +107,7 @@ void Controller::reset() {
   for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
+  reset_engine_state();
 }
 
 Status Controller::teleport(Vec2 position, float heading) {
@@ -104,8 +119,10 @@ Status Controller::teleport(Vec2 position, float heading) {
   for (bool& l : locked_) l = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
+  body_lag_ = Vec2(0.0f);
   update_locks();
   compute_pose();
+  reset_engine_state();
   return Status::Ok();
 }
 
@@ -133,14 +150,16 @@ FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParam
   return fk_lock_at(s, ::gait::root_transform(asset_->cycle(), p, path, u), u);
 }
 
-FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
-  const Cycle& c = asset_->cycle();
-  const int n = c.frame_count;
+Transform Controller::fk_model_at(int joint, float u) const {
+  const int n = asset_->cycle().frame_count;
   const float w = wrap_frames(u, static_cast<float>(n));
   const int i0 = std::min(static_cast<int>(w), n - 1);
   const int i1 = (i0 + 1) % n;
-  const int foot = c.legs.leg(s).foot;
-  const Transform m = lerp(asset_->model(i0)[foot], asset_->model(i1)[foot], w - i0);
+  return lerp(asset_->model(i0)[joint], asset_->model(i1)[joint], w - i0);
+}
+
+FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
+  const Transform m = fk_model_at(asset_->cycle().legs.leg(s).foot, u);
   return {transform_point(root, m.translation), glm::normalize(root.rotation * m.rotation),
           m.rotation};
 }
@@ -219,6 +238,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // Standing still: nothing moves; the stride is at rest for a clean start.
     params_.stride = 0.0f;
     params_.turn = 0.0f;
+    after_step(h, path_, u_, 0.0f);
     return;
   }
   if (settings_.mode == ControllerMode::kPlaybackNoRepair) {
@@ -285,6 +305,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   u_ = fmod_frames(u_ + du, n);
   if (state_ == LocomotionState::kStanding) u_ = stand_at_;
   update_locks(before, u_before, du);
+  after_step(h, before, u_before, du);
 }
 
 unsigned Controller::update_phases() {
@@ -327,13 +348,11 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
     // planted one, as a strafe does.)
     const float a =
         circular_span(u_before, static_cast<float>(asset_->timeline(side).support_start), n);
-    if (a <= du) {
-      PathState at = before;
-      advance_path(asset_->cycle(), params_, u_before, u_before + a, &at);
-      plant(s, fk_lock_at(side, at, params_, u_before + a));
-    } else {
-      plant(s, fk_lock_at(side, path_, params_, u_));
-    }
+    // Relative to the body, as the Landing goal was (set_position()).
+    PathState at = a <= du ? before : path_;
+    if (a <= du) advance_path(asset_->cycle(), params_, u_before, u_before + a, &at);
+    at.position += body_lag_;
+    plant(s, fk_lock_at(side, at, params_, a <= du ? u_before + a : u_));
   }
 }
 
@@ -344,6 +363,10 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
   if (!finite2(desired_velocity) || !std::isfinite(desired_heading))
     return {StatusCode::kInvalidArgument, "tick: desired velocity and heading must be finite"};
   TickReport r;
+  if (!begin_tick(&dt)) {  // a far character gathering time (ControllerLod::tick_interval)
+    if (report) *report = r;
+    return Status::Ok();
+  }
   if (dt > settings_.max_tick) {
     dt = settings_.max_tick;
     r.clamped = true;
@@ -354,10 +377,14 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
                           ? 1
                           : std::max(1, static_cast<int>(std::ceil(dt / settings_.max_substep)));
     const float h = dt / steps;
-    for (int i = 0; i < steps; ++i) step(h, desired_velocity, desired_heading);
+    for (int i = 0; i < steps; ++i) {
+      substep_start_ = static_cast<float>(i) * h;
+      step(h, desired_velocity, desired_heading);
+    }
     r.substeps = steps;
   }
   compute_pose();
+  finish_tick();
   if (report) *report = r;
   return Status::Ok();
 }
@@ -379,7 +406,7 @@ void Controller::compute_pose() {
   sample.model = model_;
   sample.scratch = scratch;
   if (!sample.run().ok()) return;  // u_ stays in [0, N): cannot fail
-  root_ = ::gait::root_transform(c, params_, path_, u_);
+  root_ = body_root();
   const Transform inv_root = inverse(root_);
 
   LegPose fk[kSideCount];
@@ -403,6 +430,7 @@ void Controller::compute_pose() {
         // Predict where the foot will plant: the FK foot at the start of
         // Supporting, with the parameters held.
         PathState ahead = path_;
+        ahead.position += body_lag_;  // relative to the body (set_position())
         advance_path(c, params_, u_, u_ + in[s].phase.frames_to_support, &ahead);
         lock = fk_lock_at(side, ahead, params_, u_ + in[s].phase.frames_to_support);
       } else if (locked_[s]) {
@@ -420,8 +448,9 @@ void Controller::compute_pose() {
                                 (model_[g.tip].translation - model_[l.foot].translation)
                           : Vec3(0.0f);
   }
-  if (settings_.mode != ControllerMode::kGait) {
-    // Baselines: the feet are whatever the (deformed) animation does.
+  if (settings_.mode != ControllerMode::kGait || !repair_legs_now()) {
+    // Baselines, and the level of detail without leg repair: the feet are
+    // whatever the (deformed) animation does.
     for (int s = 0; s < kSideCount; ++s) {
       const LegJoints& l = c.legs.legs[s];
       FootState& fs = feet_[s];
@@ -430,6 +459,9 @@ void Controller::compute_pose() {
       fs.ankle_position = transform_point(root_, model_[l.foot].translation);
       fs.ik_residual = 0.0f;
     }
+    // No leg clearance without the repair: a foot that plants meanwhile
+    // plants where its animation is.
+    for (Vec3& p : push_) p = Vec3(0.0f);
     return;
   }
   const QualitySettings& set = asset_->settings();

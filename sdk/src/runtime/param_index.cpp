@@ -67,6 +67,37 @@ struct ParamIndex::Tree {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// FNV-1a, 64 bits, over raw bytes.
+struct Fnv1a {
+  uint64_t h = 14695981039346656037ull;
+  void add(const void* data, size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void add_span(std::span<const T> v) {
+    const uint64_t n = v.size();
+    add(&n, sizeof n);
+    add(v.data(), v.size_bytes());
+  }
+};
+
+uint64_t fingerprint_of(const Cycle& c, const std::vector<int>& ids, const std::vector<float>& points,
+                        const std::vector<float>& preference) {
+  Fnv1a f;
+  f.add(&c.fps, sizeof c.fps);
+  f.add(&c.frame_count, sizeof c.frame_count);
+  for (const std::string& name : c.skeleton.names) f.add(name.data(), name.size() + 1);
+  f.add_span(std::span<const int>(c.skeleton.parents));
+  f.add_span(std::span<const Transform>(c.locals));
+  f.add_span(std::span<const RootFrame>(c.root));
+  for (const auto& ph : c.phases) f.add_span(std::span<const FootPhase>(ph));
+  f.add_span(std::span<const int>(ids));
+  f.add_span(std::span<const float>(points));
+  f.add_span(std::span<const float>(preference));
+  return f.h;
+}
 // Largest magnitude of a key component (units): far beyond any real outcome
 // (1e6 * 0.25 m/s), small enough that 4 * (2 * kKeyLimit)^2 is finite.
 constexpr float kKeyLimit = 1e6f;
@@ -195,6 +226,12 @@ float ParamIndex::key_distance_sq(const float a[4], const float b[4]) const {
   return d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
 }
 
+size_t ParamIndex::memory_size() const {
+  return sizeof(ParamIndex) + ids_.capacity() * sizeof(int) +
+         (points_.capacity() + preference_.capacity()) * sizeof(float) + sizeof(Tree) +
+         static_cast<size_t>(tree_->index.usedMemory());
+}
+
 Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     std::shared_ptr<const MotionAsset> asset, const ParamIndexOptions& options) {
   if (!asset) return Status{StatusCode::kInvalidArgument, "ParamIndex::build: the asset is null"};
@@ -235,6 +272,7 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     p->preference_[i] = options.quality_weight * (1.0f - s.quality) +
                         options.stride_weight * std::fabs(s.params.stride - 1.0f);
   }
+  p->fingerprint_ = fingerprint_of(cycle, p->ids_, p->points_, p->preference_);
   try {
     p->tree_ = std::make_unique<Tree>(p->points_.data(), n);
   } catch (const std::exception& e) {

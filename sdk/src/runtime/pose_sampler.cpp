@@ -119,7 +119,8 @@ Status check_pose(const MotionAsset* asset, const PoseLayout* layout, std::span<
 
 }  // namespace
 
-PoseLayout::PoseLayout(const MotionAsset& asset) {
+PoseLayout::PoseLayout(const MotionAsset& asset, std::pmr::memory_resource* memory)
+    : animated_(memory) {
   const Cycle& cy = asset.cycle();
   const int n = cy.frame_count;
   unit_scale_ = std::all_of(cy.locals.begin(), cy.locals.end(),

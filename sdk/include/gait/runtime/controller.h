@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <vector>
 
@@ -33,8 +34,23 @@ enum class ControllerMode {
   kDeformNoRepair,     // B1: the paper's deformations, FK feet (no locking, no IK)
 };
 
+// Which root the controller reports (root_transform(), root_delta()) and
+// poses the body relative to. The pose in the world is the same either way.
+enum class RootMotion : uint8_t {
+  // On the ground under the hips, yawed with them: it sways 2-4 cm sideways
+  // and a few degrees with every step.
+  kPelvis = 0,
+  // Along the path the steps make, without the sway: what an engine moves
+  // its character capsule with. The deformed cycle's root chord (its
+  // straight line from cycle start to end) integrated tick by tick, drawn
+  // toward the pelvis root over seconds so that it never drifts; yawed to
+  // the path heading plus the facing offset.
+  kPath = 1,
+};
+
 struct ControllerSettings {
   ControllerMode mode = ControllerMode::kGait;
+  RootMotion root_motion = RootMotion::kPelvis;
   // Cap on the desired speed (m/s); 0 = whatever the valid region allows.
   float max_speed = 0.0f;
   // Path steering: desired turn rate = turn_gain * heading error (1/s),
@@ -65,6 +81,10 @@ struct ControllerSettings {
   float leg_clearance = 0.02f;
 };
 
+// kInvalidArgument when a setting is outside its range (Controller::create
+// checks with it).
+Status validate(const ControllerSettings& settings);
+
 enum class LocomotionState { kWalking, kStopping, kStanding };
 
 struct FootState {
@@ -81,11 +101,84 @@ struct TickReport {
   int substeps = 0;
 };
 
+// How the reported root moved in the last tick: root_transform() now
+// against root_transform() after the tick before (reset(), teleport() and
+// set_position() start it afresh: they are not motion).
+struct RootDelta {
+  Vec2 translation{0.0f};  // world (x, z), m
+  float yaw = 0.0f;        // rad, about +Y, (-pi, pi]
+};
+
+// A foot touching down or leaving the ground during a tick.
+enum class FootEventType : uint8_t {
+  kPlant = 0,  // the heel strikes (Landing starts)
+  kLift = 1,   // the toe leaves the ground (Flying starts)
+};
+const char* foot_event_name(FootEventType t);  // "plant", "lift"
+
+struct FootEvent {
+  Side side = Side::kLeft;
+  FootEventType type = FootEventType::kPlant;
+  // Seconds into the tick, [0, dt] (after clamping to max_tick).
+  float time = 0.0f;
+  // The contact point on the ground (world, y = 0). A plant's: where the
+  // foot will lock, the goal its Landing settles to (the FK ankle at the
+  // start of Supporting with the parameters of the moment, as
+  // FootState::lock_position when it locks; the same without leg repair);
+  // in the baseline modes, the animated ankle's. A lift's: the toe's (the
+  // animated toe: the foot is back on its animation as the swing starts).
+  Vec3 position{0.0f};
+  // Speed of the animated ankle over the world at that instant (m/s).
+  float speed = 0.0f;
+  FootPhase phase = FootPhase::kFlying;  // kLanding for a plant, kFlying for a lift
+  float cycle_frame = 0.0f;              // where in the cycle (frames, [0, N))
+};
+
+// Level of detail, per controller, changed at any time (set_lod()).
+struct ControllerLod {
+  // Skip the leg repair (IK, leg clearance): the feet are the animation's
+  // (FK), while the phases, locks and events go on as at full detail,
+  // so that turning it off again is seamless within a step.
+  bool skip_leg_repair = false;
+  // Tick a far character at a lower rate: calls to tick() only gather dt
+  // until this much (s) has passed, then advance it all at once (the pose,
+  // root and events change only then). 0 = every call; [0, 1].
+  float tick_interval = 0.0f;
+};
+
+// The state blob of Controller::save_state(): little-endian, as laid out in
+// docs/c-api.md ("Saved state"). Its version changes with any change of
+// layout; a blob of another version or another asset is refused.
+inline constexpr uint32_t kControllerStateVersion = 1;
+
 class Controller {
  public:
   // Fails on a null index or settings out of range (kInvalidArgument).
-  static Result<std::unique_ptr<Controller>> create(std::shared_ptr<const ParamIndex> index,
-                                                    const ControllerSettings& settings = {});
+  // Everything the controller allocates, now and later, comes from `memory`
+  // (the object itself included; the resource must outlive it); ticks
+  // allocate nothing.
+  static Result<std::unique_ptr<Controller>> create(
+      std::shared_ptr<const ParamIndex> index, const ControllerSettings& settings = {},
+      std::pmr::memory_resource* memory = std::pmr::get_default_resource());
+
+  // A copy that ticks bit for bit as this one does, allocated from `memory`
+  // (null: this controller's resource).
+  Result<std::unique_ptr<Controller>> clone(std::pmr::memory_resource* memory = nullptr) const;
+  // The controller's whole state (settings, level of detail, motion, feet,
+  // pose, last tick's outputs) as a versioned byte blob: save_state() with
+  // an empty span gives the size; *size gets the bytes needed, and with a
+  // smaller non-empty `out` it fails with kOutOfRange (nothing written).
+  Status save_state(std::span<uint8_t> out, size_t* size) const;
+  size_t state_size() const;
+  // Restores a blob of save_state(); the controller must be of the same
+  // asset and index options. kCorrupt (bad tag, size or checksum),
+  // kUnsupported (another version), kInvalidArgument (another asset or
+  // index). On failure nothing changes.
+  Status load_state(std::span<const uint8_t> blob);
+  // Bytes this controller holds (the object and its arrays), all from its
+  // memory resource.
+  size_t memory_size() const;
+  std::pmr::memory_resource* memory_resource() const { return resource_; }
 
   // Advances by dt seconds (>= 0; 0 only refreshes the pose) toward the
   // desired world velocity (x, z in m/s) and facing heading (rad, yaw about
@@ -98,8 +191,23 @@ class Controller {
   // relative to root_transform(). Both hold joint_count() entries.
   std::span<const Transform> local_pose() const { return local_; }
   std::span<const Transform> model_pose() const { return model_; }
-  // World transform of the character's root (ground position and facing).
-  Transform root_transform() const { return root_; }
+  // World transform of the character's root (ground position and facing):
+  // the pelvis root or the path root (ControllerSettings::root_motion).
+  Transform root_transform() const { return out_root_; }
+  // The other one, whichever is reported.
+  Transform pelvis_root() const;
+  Transform path_root() const;
+  // The reported root's motion during the last tick.
+  RootDelta root_delta() const { return root_delta_; }
+  // The feet touching down and lifting off during the last tick, in time
+  // order (at most kMaxFootEvents; events_dropped() counts any beyond).
+  static constexpr int kMaxFootEvents = 32;
+  std::span<const FootEvent> events() const { return {events_, static_cast<size_t>(event_count_)}; }
+  int events_dropped() const { return events_dropped_; }
+  const ControllerLod& lod() const { return lod_; }
+  // kInvalidArgument when tick_interval is outside [0, 1] or not finite.
+  Status set_lod(const ControllerLod& lod);
+  const ControllerSettings& settings() const { return settings_; }
   const FootState& foot(Side s) const { return feet_[static_cast<int>(s)]; }
   const DeformParams& params() const { return params_; }
   float quality() const { return quality_; }
@@ -125,8 +233,25 @@ class Controller {
   // Moves the character (standing or not) without walking there; feet unlock.
   Status teleport(Vec2 position, float heading);
 
+  // Where the character really is (world x, z), for an engine that moves
+  // its capsule itself (physics, collisions): the reported root is there at
+  // once, the body follows over kFollowSeconds without a jump, the locked
+  // feet stay where they are in the world, and a Landing or swinging foot
+  // goes with the body. Finite values only.
+  Status set_position(Vec2 position);
+  static constexpr float kFollowSeconds = 0.2f;
+
+  // The class allocates itself from the controller's memory resource.
+  static void operator delete(void* p);
+
  private:
-  Controller() = default;
+  // Its arrays come from `memory`; clone() copies into a new one with
+  // operator= (which keeps each array's resource).
+  explicit Controller(std::pmr::memory_resource* memory);
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = default;
+  static void* operator new(size_t size, std::pmr::memory_resource* memory);
+  static void operator delete(void* p, std::pmr::memory_resource* memory);
   void step(float h, Vec2 velocity, float heading);
   void update_target(Vec2 velocity, float heading);
   // The facing offset is tried as asked and halved up to this many times
@@ -150,6 +275,8 @@ class Controller {
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
   FootLock fk_lock_at(Side s, const Transform& root, float u) const;
+  // Joint `joint` of the source cycle at frame u, in root space.
+  Transform fk_model_at(int joint, float u) const;
   float next_stand_frame(float u) const;
   static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
@@ -182,11 +309,39 @@ class Controller {
   float alpha_h_ = -1.0f;  // step(): the smoothing factor alpha_ for substep alpha_h_
   float alpha_ = 0.0f;
   // Outputs.
-  std::vector<Transform> local_;
-  std::vector<Transform> model_;
-  std::vector<float> fk_scratch_;  // compute_pose()'s, for more than kStackJoints joints
+  std::pmr::vector<Transform> local_;
+  std::pmr::vector<Transform> model_;
+  std::pmr::vector<float> fk_scratch_;  // compute_pose()'s, for more than kStackJoints joints
   Transform root_;
   FootState feet_[kSideCount];
+
+  // Engine integration (controller_engine.cpp): the reported root, root
+  // motion, events, level of detail; and the saved state (controller_state.cpp).
+  template <class Visitor>
+  void visit_state(Visitor& v);  // every state member, once: save and load
+  // tick(), before the substeps: clears the last tick's outputs; false when
+  // the level of detail gathers this dt for later (else *dt is what to advance).
+  bool begin_tick(float* dt);
+  void finish_tick();              // tick(): after compute_pose()
+  void after_step(float h, const PathState& before, float u_before, float du);  // step(): events, the path root
+  FootEvent* add_event(int s, FootEventType type, float time, float u);  // null: dropped
+  void reset_engine_state();       // reset() and teleport()
+  bool repair_legs_now() const { return !lod_.skip_leg_repair; }
+  Transform body_root() const;     // root_transform() of the path, plus the body's lag
+  std::pmr::memory_resource* resource_ = nullptr;
+  float substep_start_ = 0.0f;  // s into the tick where the current substep starts
+  float gathered_ = 0.0f;       // lod_.tick_interval: dt gathered since the last advance
+  ControllerLod lod_;
+  PathState smooth_;            // the path root (RootMotion::kPath), heading = its yaw
+  float chord_yaw_ = 0.0f;      // the cycle's root yaw averaged over its frames
+  Vec2 body_lag_{0.0f};         // set_position(): the body's offset from the path (world, m)
+  Transform out_root_;          // what root_transform() reports
+  Transform last_out_root_;     // ... after the tick before
+  RootDelta root_delta_;
+  bool on_ground_[kSideCount] = {true, true};  // events: each foot's contact after the last step
+  FootEvent events_[kMaxFootEvents];
+  int event_count_ = 0;
+  int events_dropped_ = 0;
 };
 
 }  // namespace gait

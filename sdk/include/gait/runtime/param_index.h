@@ -21,6 +21,8 @@
 // caller-owned ParamIndex::Context, never in the index.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -120,6 +122,15 @@ class ParamIndex {
   int sample_of(int i) const { return ids_[static_cast<size_t>(i)]; }
   // Whether the tree holds asset sample `sample` (O(log size())).
   bool holds(int sample) const;
+  // A 64-bit FNV-1a hash of what a controller's state depends on: the
+  // cycle (skeleton, locals, root frames, phases) and the tree (which
+  // samples, their keys and preferences, so the options too). A saved
+  // controller state is loaded only into a controller of an index with the
+  // same fingerprint.
+  uint64_t fingerprint() const { return fingerprint_; }
+  // Bytes the index holds besides its asset: the object, its arrays and
+  // FLANN's tree (FLANN's own count of its pool and arrays).
+  size_t memory_size() const;
 
   // The best (lowest score) of the k nearest qualifying samples; ties go to
   // the nearer, then to the lower sample index. Errors: kInvalidArgument
@@ -184,6 +195,7 @@ class ParamIndex {
   std::vector<int> ids_;       // sample index of each tree point
   std::vector<float> points_;  // ids_.size() * 4 keys (row-major); FLANN points into it
   std::vector<float> preference_;  // quality and stride terms of the score, per tree point
+  uint64_t fingerprint_ = 0;
   float facing_period_ = 0.0f;  // 2 pi / facing_unit: the key's facing period
   float facing_lo_ = 0.0f;      // smallest and largest facing key of the points
   float facing_hi_ = 0.0f;

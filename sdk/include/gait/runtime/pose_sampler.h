@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory_resource>
 #include <span>
 #include <vector>
 
@@ -31,7 +32,9 @@ class MotionAsset;
 // which changes no bit of the result: 1 * x == x, 1 + 0 * t == 1).
 class PoseLayout {
  public:
-  explicit PoseLayout(const MotionAsset& asset);
+  // Its one array comes from `memory`.
+  explicit PoseLayout(const MotionAsset& asset,
+                      std::pmr::memory_resource* memory = std::pmr::get_default_resource());
 
   int joint_count() const { return static_cast<int>(animated_.size()); }
   // Every local scale of the cycle is exactly 1.
@@ -51,7 +54,7 @@ class PoseLayout {
   void fill_constant_locals(const MotionAsset& asset, std::span<Transform> local) const;
 
  private:
-  std::vector<uint8_t> animated_;
+  std::pmr::vector<uint8_t> animated_;
   bool unit_scale_ = false;
   bool legs_independent_ = false;
 };
