@@ -9,7 +9,7 @@ target_include_directories(gait_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/test_support)
 target_compile_definitions(gait_test_support PUBLIC
   GAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAIT_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  GAIT_CLI_PATH="$<TARGET_FILE:gait_cli>")
+  GAIT_CLI_PATH="$<TARGET_FILE:gait_cli>" GAIT_EXPECT_VERSION="${PROJECT_VERSION}")
 
 file(GLOB GAIT_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(gait_unit_tests ${GAIT_UNIT_TESTS})

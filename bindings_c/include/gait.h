@@ -23,7 +23,8 @@
  * is `struct_size`: 0 or sizeof(the struct). A zero-initialized desc means
  * "all defaults" (each field says what its zero means). Output structs that
  * may grow (gait_asset_info, gait_controller_state) have the same field and
- * the same rule.
+ * the same rule. A struct that grew by fields appended at its end (noted at
+ * the field) also takes the sizes it had before.
  *
  * Results. Every call returns a gait_result (except gait_get_version() and
  * gait_result_string()). The last parameter `err` of most calls is an
@@ -55,12 +56,12 @@
 /* ---- version ------------------------------------------------------------ */
 
 #define GAIT_VERSION_MAJOR 0
-#define GAIT_VERSION_MINOR 1
+#define GAIT_VERSION_MINOR 2
 #define GAIT_VERSION_PATCH 0
 #define GAIT_MAKE_VERSION(major, minor, patch) \
   ((((uint32_t)(major)) << 16) | (((uint32_t)(minor)) << 8) | ((uint32_t)(patch)))
 #define GAIT_VERSION GAIT_MAKE_VERSION(GAIT_VERSION_MAJOR, GAIT_VERSION_MINOR, GAIT_VERSION_PATCH)
-#define GAIT_VERSION_STRING "0.1.0"
+#define GAIT_VERSION_STRING "0.2.0"
 
 /* ---- export macro ------------------------------------------------------- */
 
@@ -134,14 +135,17 @@ typedef struct gait_error {
  * GAIT_RESULT_INVALID_ARGUMENT. `alloc` returns memory aligned for any type
  * (as malloc does) or NULL (the call then fails with
  * GAIT_RESULT_OUT_OF_MEMORY); `free` never receives NULL.
- * What goes through them: the handle and everything the C layer keeps for
- * the object. What does not: the C++ core's own containers (the asset's
- * cycle, samples and search tree, a controller's pose arrays), which use C++
- * operator new because the C++ SDK takes no allocator yet, and short-lived
- * buffers within one call (error messages, the waypoint copy of
- * gait_path_follower_set_path). Ticks and queries allocate nothing
- * through the hooks. `user_data` must stay valid until the object (and, for
- * an asset, every controller made from it) is destroyed. */
+ * What goes through them: everything a controller, a path follower and
+ * their clones hold (the handle, the C++ controller and its pose arrays,
+ * the path), and an asset's handle. What does not: the asset's baked data
+ * and search index (loaded or baked by the C++ SDK with operator new;
+ * gait_asset_get_memory_size() counts them), and short-lived buffers within
+ * one call (error messages). Ticks, saves, loads of state and queries
+ * allocate nothing through the hooks; see docs/c-api.md, "Memory", for the
+ * index search's one FLANN vector and the threads of
+ * gait_controller_tick_batch_parallel(). `user_data` must stay valid until
+ * the object (and, for an asset, every controller made from it) is
+ * destroyed. */
 typedef struct gait_allocator {
   void* (*alloc)(size_t size, void* user_data);
   void (*free)(void* ptr, void* user_data);
@@ -515,6 +519,18 @@ typedef enum gait_controller_mode {
   GAIT_CONTROLLER_MODE_FORCE_32 = 0x7fffffff
 } gait_controller_mode;
 
+/* Which root a controller reports (gait_controller_get_root,
+ * gait_controller_get_root_delta); the pose in the world is the same. */
+typedef enum gait_root_motion {
+  /* On the ground under the hips, yawed with them: sways 2-4 cm sideways
+   * and a few degrees with every step. */
+  GAIT_ROOT_MOTION_PELVIS = 0,
+  /* Along the path the steps make, without the sway: for an engine that
+   * moves its character capsule by the root delta. */
+  GAIT_ROOT_MOTION_PATH = 1,
+  GAIT_ROOT_MOTION_FORCE_32 = 0x7fffffff
+} gait_root_motion;
+
 /* Every setting float: 0 = the default given; otherwise finite and > 0
  * (max_speed >= 0). start_position and start_heading are any finite values
  * (0 is the origin facing +Z). */
@@ -542,11 +558,16 @@ typedef struct gait_controller_desc {
   /* Zero = the asset's allocator and logger. */
   gait_allocator allocator;
   gait_logger logger;
+  /* The root the controller reports and poses the body relative to
+   * (gait_root_motion). Appended in 0.2: a caller built against an older
+   * gait.h passes its shorter struct_size and gets GAIT_ROOT_MOTION_PELVIS. */
+  int32_t root_motion;
 } gait_controller_desc;
 
 /* Errors: INVALID_ARGUMENT (NULL desc/out/asset, bad struct_size, a
  * negative or non-finite setting, max_substep outside 0.001..1 s, max_tick
- * above 10 s, a non-finite start), OUT_OF_MEMORY. */
+ * above 10 s, a non-finite start, a root_motion that is not a
+ * gait_root_motion), OUT_OF_MEMORY. */
 GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
                                             gait_controller** out, gait_error* err);
 
@@ -658,6 +679,148 @@ GAIT_API gait_result gait_controller_reset(gait_controller* controller, gait_err
  * non-finite; nothing changes). */
 GAIT_API gait_result gait_controller_teleport(gait_controller* controller, gait_vec2 position,
                                               float heading, gait_error* err);
+
+/* ---- engine integration: root motion, events, state, memory, batches --- */
+
+/* How the reported root moved during the last tick: its translation over
+ * the ground (world x, z, m) and its yaw change (rad, + = left, about +Y).
+ * reset, teleport, set_position and load_state are not motion: after them
+ * it is zero until the next tick. */
+typedef struct gait_root_delta {
+  gait_vec2 translation;
+  float yaw;
+} gait_root_delta;
+
+/* Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_controller_get_root_delta(const gait_controller* controller,
+                                                    gait_root_delta* out, gait_error* err);
+
+/* Where the character really is now (world x, z), for an engine that moves
+ * its capsule itself (physics, collisions): the reported root is there at
+ * once, the body follows within 0.2 s without a jump, the locked feet stay
+ * where they are in the world and a Landing or swinging foot goes with the
+ * body.
+ * Errors: INVALID_ARGUMENT (NULL, non-finite: nothing changes). */
+GAIT_API gait_result gait_controller_set_position(gait_controller* controller, gait_vec2 position,
+                                                  gait_error* err);
+
+typedef enum gait_foot_event_type {
+  GAIT_FOOT_EVENT_PLANT = 0, /* the heel strikes (LANDING starts) */
+  GAIT_FOOT_EVENT_LIFT = 1,  /* the toe leaves the ground (FLYING starts) */
+  GAIT_FOOT_EVENT_FORCE_32 = 0x7fffffff
+} gait_foot_event_type;
+
+/* A foot touching down or leaving the ground during the last tick. */
+typedef struct gait_foot_event {
+  gait_side side;
+  gait_foot_event_type type;
+  float time;          /* s into the tick, [0, dt] */
+  float position[3];   /* the contact point on the ground (world, y = 0):
+                        * for a plant, where the foot will lock (the goal
+                        * its LANDING settles to; the animated ankle in the
+                        * baseline modes); for a lift, the animated toe */
+  float speed;         /* m/s of the animated ankle over the world then */
+  gait_foot_phase phase; /* LANDING for a plant, FLYING for a lift */
+  float cycle_phase;   /* frames into the cycle, [0, frame_count) */
+} gait_foot_event;
+
+/* The last tick's footstep events, in time order (at most 32 a tick; a
+ * longer tick keeps the first 32). Buffer rule: see
+ * gait_asset_get_joint_parents (capacity 0 asks for the count). */
+GAIT_API gait_result gait_controller_get_events(const gait_controller* controller,
+                                                gait_foot_event* out, int32_t capacity,
+                                                int32_t* out_count, gait_error* err);
+
+/* Saves the controller's whole state (settings, level of detail, motion,
+ * feet, pose and last tick's outputs) as a versioned byte blob
+ * (docs/c-api.md, "Saved state"), for savegames, network replication and
+ * rollback. *out_size = the blob's size in bytes; with capacity < that
+ * size the result is BUFFER_TOO_SMALL and nothing else is written
+ * (out may be NULL when capacity is 0). Errors: INVALID_ARGUMENT (NULL
+ * controller or out_size, NULL out with capacity > 0). */
+GAIT_API gait_result gait_controller_save_state(const gait_controller* controller, void* out,
+                                                size_t capacity, size_t* out_size,
+                                                gait_error* err);
+
+/* Restores a blob of gait_controller_save_state() into a controller made
+ * from the same asset with the same index options; it then ticks bit for
+ * bit as the one saved. Errors (nothing changes): INVALID_ARGUMENT (NULL,
+ * or a state of another asset or index: the message gives both
+ * fingerprints), UNSUPPORTED (another state version), CORRUPT (bad tag,
+ * size, checksum or value; the message gives the byte offset). */
+GAIT_API gait_result gait_controller_load_state(gait_controller* controller, const void* data,
+                                                size_t size, gait_error* err);
+
+/* A new controller in the same state as `source` (same asset, settings,
+ * start position, logger), allocated through `allocator` (NULL or both
+ * hooks NULL = the source's). Errors: INVALID_ARGUMENT (NULL source or
+ * out, one hook NULL), OUT_OF_MEMORY. */
+GAIT_API gait_result gait_controller_clone(const gait_controller* source,
+                                           const gait_allocator* allocator,
+                                           gait_controller** out, gait_error* err);
+
+/* Level of detail, per controller, changed at any time. */
+typedef struct gait_lod {
+  uint32_t struct_size; /* 0 or sizeof(gait_lod) */
+  /* 1 = skip the leg repair (IK and leg clearance): the feet are the
+   * animation's while the phases, locks and events go on, so that
+   * going back to 0 is seamless. */
+  int32_t skip_leg_repair;
+  /* Tick at a lower rate: ticks only gather dt until this much (s) has
+   * passed, then advance it at once. 0 = every tick; [0, 1]. */
+  float tick_interval;
+} gait_lod;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad struct_size, skip_leg_repair not 0
+ * or 1, tick_interval outside [0, 1] or not finite: nothing changes). */
+GAIT_API gait_result gait_controller_set_lod(gait_controller* controller, const gait_lod* lod,
+                                             gait_error* err);
+
+/* Bytes the controller holds (the handle, the C++ controller and its pose
+ * arrays), all of them allocated through its hooks. Errors:
+ * INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_controller_get_memory_size(const gait_controller* controller,
+                                                     size_t* out, gait_error* err);
+
+/* Bytes the asset holds: its handle, the baked data (cycle, samples,
+ * per-frame poses), the search index and FLANN's tree, and the envelope.
+ * Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_asset_get_memory_size(const gait_asset* asset, size_t* out,
+                                                gait_error* err);
+
+/* A job of a batch: ticks one slice of it. */
+typedef void (*gait_job_func)(void* job_data, int32_t job_index);
+
+/* The engine's job system: run() calls job(job_data, i) once for every i
+ * in [0, job_count), on any of its threads, in any order, and returns when
+ * all have returned. */
+typedef struct gait_job_system {
+  void (*run)(int32_t job_count, gait_job_func job, void* job_data, void* user_data);
+  void* user_data;
+} gait_job_system;
+
+typedef struct gait_batch_desc {
+  uint32_t struct_size; /* 0 or sizeof(gait_batch_desc) */
+  /* Threads when jobs.run is NULL: 0 or 1 = the calling thread alone; n > 1
+   * starts n - 1 threads for the call (1..64). */
+  int32_t threads;
+  /* Controllers per job; 0 = 64. */
+  int32_t job_size;
+  gait_job_system jobs; /* optional: the engine's own job system */
+} gait_batch_desc;
+
+/* gait_controller_tick_batch() split over threads or the engine's job
+ * system (desc NULL = one thread). Entries are independent and the results
+ * bit-identical to single ticks whatever the split; the controllers must
+ * be distinct. The loggers of the controllers may be called from the
+ * worker threads. Errors: as gait_controller_tick_batch, plus
+ * INVALID_ARGUMENT (bad struct_size, threads outside 0..64, job_size < 0:
+ * nothing is ticked). */
+GAIT_API gait_result gait_controller_tick_batch_parallel(gait_controller* const* controllers,
+                                                         const gait_tick_input* inputs,
+                                                         size_t count, gait_result* results,
+                                                         const gait_batch_desc* desc,
+                                                         gait_error* err);
 
 /* ---- path follower ------------------------------------------------------ */
 

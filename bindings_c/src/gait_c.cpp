@@ -16,9 +16,11 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <memory_resource>
 #include <new>
 #include <span>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -31,11 +33,46 @@
 #include "gait/offline/import.h"
 #include "gait/offline/leg_map_detect.h"
 #include "gait/runtime/asset_file.h"
+#include "gait/runtime/batch.h"
 #include "gait/runtime/controller.h"
 #include "gait/runtime/envelope.h"
 #include "gait/runtime/motion_asset.h"
 #include "gait/runtime/param_index.h"
 #include "gait/runtime/path_follower.h"
+
+namespace gait_c {
+
+// A gait_allocator as a std::pmr::memory_resource: what the C++ SDK
+// allocates for an object goes through the object's hooks. The hooks give
+// malloc's alignment; a larger one (Gait asks for none) is made by
+// over-allocating.
+class HookResource final : public std::pmr::memory_resource {
+ public:
+  gait_allocator hooks{};
+
+ private:
+  void* do_allocate(size_t bytes, size_t align) override {
+    const bool over = align > alignof(std::max_align_t);
+    const size_t total = over ? bytes + align + sizeof(void*) : bytes;
+    void* raw = hooks.alloc ? hooks.alloc(total ? total : 1, hooks.user_data)
+                            : std::malloc(total ? total : 1);
+    if (!raw) throw std::bad_alloc();
+    if (!over) return raw;
+    auto base = reinterpret_cast<uintptr_t>(raw) + sizeof(void*);
+    base = (base + align - 1) & ~(static_cast<uintptr_t>(align) - 1);
+    reinterpret_cast<void**>(base)[-1] = raw;
+    return reinterpret_cast<void*>(base);
+  }
+  void do_deallocate(void* p, size_t, size_t align) override {
+    if (!p) return;
+    if (align > alignof(std::max_align_t)) p = static_cast<void**>(p)[-1];
+    if (hooks.free) hooks.free(p, hooks.user_data);
+    else std::free(p);
+  }
+  bool do_is_equal(const std::pmr::memory_resource& o) const noexcept override { return this == &o; }
+};
+
+}  // namespace gait_c
 
 // The handles. They live in the global namespace because gait.h declares
 // them there (as incomplete C structs).
@@ -55,6 +92,8 @@ struct gait_controller {
   gait_allocator allocator{};
   gait_logger logger{};
   gait_asset* asset = nullptr;  // retained
+  // The hooks for the C++ controller; declared before it, so it outlives it.
+  gait_c::HookResource memory;
   std::unique_ptr<gait::Controller> controller;
   gait::Vec2 start_position{0.0f};
   float start_heading = 0.0f;
@@ -64,7 +103,8 @@ struct gait_controller {
 struct gait_path_follower {
   gait_allocator allocator{};
   gait_logger logger{};
-  gait::PathFollower follower;
+  gait_c::HookResource memory;
+  gait::PathFollower follower{{}, &memory};
 };
 
 namespace {
@@ -396,6 +436,12 @@ gait_result fit(const Call& call, int32_t capacity, int32_t needed, int32_t* out
                      std::string(what) + ": capacity " + std::to_string(capacity) + " < " +
                          std::to_string(needed) + " needed",
                      /*quiet=*/true);
+  return GAIT_RESULT_OK;
+}
+
+gait_result validate_settings(const Call& call, const gait::ControllerSettings& s) {
+  const Status ok = gait::validate(s);
+  if (!ok.ok()) return call.fail(ok);
   return GAIT_RESULT_OK;
 }
 
@@ -788,8 +834,15 @@ GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
   return guarded(call, [&]() -> gait_result {
     GAIT_C_TRY(require(call, desc, "desc"));
     GAIT_C_TRY(require(call, out, "out"));
-    GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_controller_desc),
-                                 "gait_controller_desc"));
+    // The desc before 0.2 ended at `logger` (root_motion was appended).
+    constexpr size_t kDescV1 = offsetof(gait_controller_desc, root_motion);
+    if (desc->struct_size != kDescV1)
+      GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_controller_desc),
+                                   "gait_controller_desc"));
+    gait_controller_desc full;
+    std::memset(&full, 0, sizeof full);
+    std::memcpy(&full, desc, desc->struct_size == 0 ? sizeof full : desc->struct_size);
+    desc = &full;
     GAIT_C_TRY(require(call, desc->asset, "gait_controller_desc.asset"));
     gait_asset* asset = const_cast<gait_asset*>(desc->asset);
     GAIT_C_TRY(check_allocator(call, desc->allocator, "gait_controller_desc.allocator"));
@@ -801,7 +854,13 @@ GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        "gait_controller_desc.mode is not a gait_controller_mode: " +
                            std::to_string(static_cast<int>(desc->mode)));
+    if (desc->root_motion != GAIT_ROOT_MOTION_PELVIS && desc->root_motion != GAIT_ROOT_MOTION_PATH)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_controller_desc.root_motion is not a gait_root_motion: " +
+                           std::to_string(desc->root_motion));
     gait::ControllerSettings s;
+    s.root_motion = desc->root_motion == GAIT_ROOT_MOTION_PATH ? gait::RootMotion::kPath
+                                                               : gait::RootMotion::kPelvis;
     s.mode = desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B0   ? gait::ControllerMode::kPlaybackNoRepair
              : desc->mode == GAIT_CONTROLLER_MODE_BASELINE_B1 ? gait::ControllerMode::kDeformNoRepair
                                                               : gait::ControllerMode::kGait;
@@ -825,12 +884,24 @@ GAIT_API gait_result gait_controller_create(const gait_controller_desc* desc,
         !finite(desc->start_heading))
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        "gait_controller_desc.start_position and start_heading must be finite");
-    Result<std::unique_ptr<gait::Controller>> made = gait::Controller::create(asset->index, s);
-    if (!made.ok()) return call.fail(made.status());
+    GAIT_C_TRY(validate_settings(call, s));
     gait_controller* c = make_with<gait_controller>(allocator);
     if (!c) return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
     c->allocator = allocator;
     c->logger = logger;
+    c->memory.hooks = allocator;
+    Result<std::unique_ptr<gait::Controller>> made = [&] {
+      try {
+        return gait::Controller::create(asset->index, s, &c->memory);
+      } catch (...) {
+        destroy_with(c);
+        throw;
+      }
+    }();
+    if (!made.ok()) {
+      destroy_with(c);
+      return call.fail(made.status());
+    }
     c->controller = std::move(made).value();
     c->start_position = Vec2(desc->start_position.x, desc->start_position.z);
     c->start_heading = desc->start_heading;
@@ -1070,6 +1141,7 @@ GAIT_API gait_result gait_path_follower_create(const gait_path_follower_desc* de
     gait_path_follower* f = make_with<gait_path_follower>(desc->allocator);
     if (!f) return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
     f->allocator = desc->allocator;
+    f->memory.hooks = desc->allocator;
     f->logger = desc->logger;
     f->follower.set_settings(s);
     *out = f;
@@ -1093,7 +1165,7 @@ GAIT_API gait_result gait_path_follower_set_path(gait_path_follower* follower, g
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        "give at least one waypoint, got count " + std::to_string(count));
     GAIT_C_TRY(require(call, waypoints, "waypoints"));
-    std::vector<Vec2> pts(static_cast<size_t>(count));
+    std::pmr::vector<Vec2> pts(static_cast<size_t>(count), &follower->memory);
     for (int32_t i = 0; i < count; ++i) pts[static_cast<size_t>(i)] = Vec2(waypoints[i].x, waypoints[i].z);
     const Status s = follower->follower.set_path(Vec2(from.x, from.z), pts);
     if (!s.ok()) return call.fail(s);
@@ -1155,6 +1227,303 @@ GAIT_API gait_result gait_path_follower_step(gait_path_follower* follower,
     GAIT_C_TRY(tick_one(call, controller, {dt, {cmd.velocity.x, cmd.velocity.y}, cmd.heading}));
     if (out) *out = to_c(cmd);
     return call.ok();
+  });
+}
+
+}  // extern "C"
+
+// ==== engine integration: root motion, events, state, memory, batches ========
+
+namespace {
+
+gait_result from_status(const Call& call, const Status& s) {
+  if (s.ok()) return GAIT_RESULT_OK;
+  return call.fail(s);
+}
+
+}  // namespace
+
+extern "C" {
+
+GAIT_API gait_result gait_controller_get_root_delta(const gait_controller* controller,
+                                                    gait_root_delta* out, gait_error* err) {
+  Call call("gait_controller_get_root_delta", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    const gait::RootDelta d = controller->controller->root_delta();
+    out->translation = {d.translation.x, d.translation.y};
+    out->yaw = d.yaw;
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_set_position(gait_controller* controller, gait_vec2 position,
+                                                  gait_error* err) {
+  Call call("gait_controller_set_position", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(from_status(call, controller->controller->set_position(Vec2(position.x, position.z))));
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_get_events(const gait_controller* controller,
+                                                gait_foot_event* out, int32_t capacity,
+                                                int32_t* out_count, gait_error* err) {
+  Call call("gait_controller_get_events", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(buffer_args(call, out, capacity, out_count));
+    const auto events = controller->controller->events();
+    GAIT_C_TRY(fit(call, capacity, static_cast<int32_t>(events.size()), out_count, "events"));
+    for (size_t i = 0; i < events.size(); ++i) {
+      const gait::FootEvent& e = events[i];
+      gait_foot_event& o = out[i];
+      o.side = e.side == gait::Side::kLeft ? GAIT_SIDE_LEFT : GAIT_SIDE_RIGHT;
+      o.type = e.type == gait::FootEventType::kPlant ? GAIT_FOOT_EVENT_PLANT : GAIT_FOOT_EVENT_LIFT;
+      o.time = e.time;
+      to_c(e.position, o.position);
+      o.speed = e.speed;
+      o.phase = static_cast<gait_foot_phase>(static_cast<int>(e.phase));
+      o.cycle_phase = e.cycle_frame;
+    }
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_save_state(const gait_controller* controller, void* out,
+                                                size_t capacity, size_t* out_size,
+                                                gait_error* err) {
+  Call call("gait_controller_save_state", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, out_size, "out_size"));
+    if (capacity > 0 && !out)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "out is NULL but capacity is " + std::to_string(capacity));
+    const size_t need = controller->controller->state_size();
+    *out_size = need;
+    if (capacity < need)
+      return call.fail(GAIT_RESULT_BUFFER_TOO_SMALL,
+                       "state: capacity " + std::to_string(capacity) + " < " + std::to_string(need) +
+                           " bytes needed",
+                       /*quiet=*/true);
+    size_t size = 0;
+    GAIT_C_TRY(from_status(call, controller->controller->save_state(
+                                     std::span(static_cast<uint8_t*>(out), capacity), &size)));
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_load_state(gait_controller* controller, const void* data,
+                                                size_t size, gait_error* err) {
+  Call call("gait_controller_load_state", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, data, "data"));
+    GAIT_C_TRY(from_status(call, controller->controller->load_state(
+                                     std::span(static_cast<const uint8_t*>(data), size))));
+    controller->last_tick = {};
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_clone(const gait_controller* source,
+                                           const gait_allocator* allocator,
+                                           gait_controller** out, gait_error* err) {
+  Call call("gait_controller_clone", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, source, "source"));
+    call.logger = &source->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    gait_allocator hooks = source->allocator;
+    if (allocator) {
+      GAIT_C_TRY(check_allocator(call, *allocator, "allocator"));
+      if (allocator->alloc) hooks = *allocator;
+    }
+    gait_controller* c = make_with<gait_controller>(hooks);
+    if (!c) return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
+    c->allocator = hooks;
+    c->logger = source->logger;
+    c->memory.hooks = hooks;
+    c->start_position = source->start_position;
+    c->start_heading = source->start_heading;
+    c->last_tick = source->last_tick;
+    Result<std::unique_ptr<gait::Controller>> made = [&] {
+      try {
+        return source->controller->clone(&c->memory);
+      } catch (...) {
+        destroy_with(c);
+        throw;
+      }
+    }();
+    if (!made.ok()) {
+      destroy_with(c);
+      return call.fail(made.status());
+    }
+    c->controller = std::move(made).value();
+    source->asset->refs.fetch_add(1, std::memory_order_relaxed);
+    c->asset = source->asset;
+    *out = c;
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_set_lod(gait_controller* controller, const gait_lod* lod,
+                                             gait_error* err) {
+  Call call("gait_controller_set_lod", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, lod, "lod"));
+    GAIT_C_TRY(check_struct_size(call, lod->struct_size, sizeof(gait_lod), "gait_lod"));
+    if (lod->skip_leg_repair != 0 && lod->skip_leg_repair != 1)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_lod.skip_leg_repair must be 0 or 1, got " +
+                           std::to_string(lod->skip_leg_repair));
+    if (!finite(lod->tick_interval) || lod->tick_interval < 0.0f || lod->tick_interval > 1.0f)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_lod.tick_interval must be in [0, 1] s, got " + num(lod->tick_interval));
+    gait::ControllerLod l;
+    l.skip_leg_repair = lod->skip_leg_repair == 1;
+    l.tick_interval = lod->tick_interval;
+    GAIT_C_TRY(from_status(call, controller->controller->set_lod(l)));
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_get_memory_size(const gait_controller* controller,
+                                                     size_t* out, gait_error* err) {
+  Call call("gait_controller_get_memory_size", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    *out = sizeof(gait_controller) + controller->controller->memory_size();
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_asset_get_memory_size(const gait_asset* asset, size_t* out,
+                                                gait_error* err) {
+  Call call("gait_asset_get_memory_size", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, asset, "asset"));
+    call.logger = &asset->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    *out = sizeof(gait_asset) + asset->index->memory_size() + asset->index->asset().memory_size();
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_tick_batch_parallel(gait_controller* const* controllers,
+                                                         const gait_tick_input* inputs,
+                                                         size_t count, gait_result* results,
+                                                         const gait_batch_desc* desc,
+                                                         gait_error* err) {
+  Call call("gait_controller_tick_batch_parallel", err);
+  return guarded(call, [&]() -> gait_result {
+    gait_batch_desc d;
+    std::memset(&d, 0, sizeof d);
+    if (desc) {
+      GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_batch_desc),
+                                   "gait_batch_desc"));
+      d = *desc;
+    }
+    if (d.threads < 0 || d.threads > 64)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_batch_desc.threads must be 0..64, got " + std::to_string(d.threads));
+    if (d.job_size < 0)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_batch_desc.job_size must be >= 0, got " + std::to_string(d.job_size));
+    if (count == 0) return call.ok();
+    GAIT_C_TRY(require(call, controllers, "controllers"));
+    GAIT_C_TRY(require(call, inputs, "inputs"));
+    // Check the entries first (on this thread, with their messages), so
+    // that the workers only tick what is valid.
+    gait_result first = GAIT_RESULT_OK;
+    auto bad = [&](size_t i) -> bool {
+      const gait_controller* c = controllers[i];
+      const gait_tick_input& in = inputs[i];
+      return !c || !finite(in.dt) || in.dt < 0.0f || !finite(in.velocity.x) ||
+             !finite(in.velocity.z) || !finite(in.heading);
+    };
+    for (size_t i = 0; i < count; ++i) {
+      if (!bad(i)) {
+        if (results) results[i] = GAIT_RESULT_OK;
+        continue;
+      }
+      gait_result r;
+      if (!controllers[i]) {
+        call.logger = nullptr;
+        r = call.fail(GAIT_RESULT_INVALID_ARGUMENT, "[" + std::to_string(i) + "]: controller is NULL");
+      } else {
+        call.logger = &controllers[i]->logger;
+        r = tick_one(call, controllers[i], inputs[i], static_cast<int64_t>(i));  // fails, changes nothing
+      }
+      if (results) results[i] = r;
+      if (first == GAIT_RESULT_OK) {
+        first = r;
+        call.err = nullptr;  // keep the first failure's message
+      }
+    }
+    // The valid entries, split over the workers. The C++ batch takes the
+    // controllers' C++ objects and skips the invalid entries (null).
+    const size_t job_size = d.job_size > 0 ? static_cast<size_t>(d.job_size) : 64;
+    auto tick_range = [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        if (bad(i)) continue;
+        gait_controller* c = controllers[i];
+        gait::TickReport report;
+        const Status s = c->controller->tick(inputs[i].dt, Vec2(inputs[i].velocity.x, inputs[i].velocity.z),
+                                             inputs[i].heading, &report);
+        c->last_tick = report;
+        if (report.clamped && c->logger.func) {
+          char text[96];
+          std::snprintf(text, sizeof text, "gait_controller_tick_batch_parallel: [%zu]: dt %g s was clamped to max_tick",
+                        i, static_cast<double>(inputs[i].dt));
+          c->logger.func(GAIT_LOG_LEVEL_WARNING, text, c->logger.user_data);
+        }
+        (void)s;  // valid inputs: cannot fail
+      }
+    };
+    const size_t jobs = (count + job_size - 1) / job_size;
+    struct Ctx {
+      decltype(tick_range)* run;
+      size_t job_size, count;
+    } ctx{&tick_range, job_size, count};
+    auto job = [](void* data, int32_t j) {
+      Ctx* x = static_cast<Ctx*>(data);
+      const size_t b = static_cast<size_t>(j) * x->job_size;
+      (*x->run)(b, std::min(b + x->job_size, x->count));
+    };
+    if (d.jobs.run) {
+      d.jobs.run(static_cast<int32_t>(jobs), job, &ctx, d.jobs.user_data);
+    } else if (d.threads <= 1 || jobs <= 1) {
+      tick_range(0, count);
+    } else {
+      std::atomic<size_t> next{0};
+      auto work = [&]() {
+        for (size_t j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) job(&ctx, static_cast<int32_t>(j));
+      };
+      const size_t extra = std::min(static_cast<size_t>(d.threads), jobs) - 1;
+      std::vector<std::thread> pool;
+      pool.reserve(extra);
+      try {
+        for (size_t t = 0; t < extra; ++t) pool.emplace_back(work);
+      } catch (...) {
+        // No more threads: the ones started and this one do the work.
+      }
+      work();
+      for (std::thread& t : pool) t.join();
+    }
+    return first;
   });
 }
 

@@ -206,7 +206,7 @@ TEST(CliUsage, VersionPrintsTheVersionAndExitsZero) {
   const fs::path d = fresh("cli_version");
   const GaitRun r = gait(d, {"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.out, "gait 0.1.0\n");
+  EXPECT_EQ(r.out, "gait " GAIT_EXPECT_VERSION "\n");  // the project version (CMake)
   EXPECT_EQ(gait(d, {"--help"}).exit_code, 0);
   EXPECT_EQ(gait(d, {"bake", "--help"}).exit_code, 0);
 }

@@ -218,4 +218,18 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
   return prepared;
 }
 
+size_t MotionAsset::memory_size() const {
+  size_t bytes = sizeof(MotionAsset);
+  const Cycle& c = cycle_;
+  for (const std::string& n : c.skeleton.names)
+    bytes += sizeof(std::string) + (n.capacity() > 15 ? n.capacity() + 1 : 0);  // beyond the SSO buffer
+  bytes += c.skeleton.parents.capacity() * sizeof(int) +
+           c.skeleton.rest.capacity() * sizeof(Transform) +
+           c.locals.capacity() * sizeof(Transform) + c.root.capacity() * sizeof(RootFrame);
+  for (const auto& p : c.phases) bytes += p.capacity() * sizeof(FootPhase);
+  bytes += samples_.capacity() * sizeof(QualitySample) + model_.capacity() * sizeof(Transform);
+  for (const auto& l : leg_chains_) bytes += l.capacity() * sizeof(int);
+  return bytes;
+}
+
 }  // namespace gait

@@ -28,7 +28,8 @@ float distance_to_polyline(std::span<const Vec2> pts, Vec2 p) {
   return best;
 }
 
-PathFollower::PathFollower(const PathFollowerSettings& settings) : settings_(settings) {}
+PathFollower::PathFollower(const PathFollowerSettings& settings, std::pmr::memory_resource* memory)
+    : settings_(settings), points_(memory), cumulative_(memory) {}
 
 Status PathFollower::set_path(Vec2 from, std::span<const Vec2> waypoints) {
   if (waypoints.empty())

@@ -101,6 +101,9 @@ class MotionAsset {
   // changes and FK must refresh.
   std::span<const int> leg_chain(Side s) const { return leg_chains_[static_cast<int>(s)]; }
   int valid_sample_count() const { return valid_count_; }
+  // Bytes the asset holds: the object and every array it owns (the
+  // skeleton's names included), by capacity.
+  size_t memory_size() const;
   // The source cycle's largest per-frame turn (rad) of each leg segment
   // (0 thigh, 1 shin, 2 foot) in the root frame: the continuity reference.
   float source_segment_turn(Side s, int segment) const {

@@ -4,6 +4,7 @@
 // corners, slowing on arrival and stopping at the end.
 #pragma once
 
+#include <memory_resource>
 #include <optional>
 #include <span>
 #include <vector>
@@ -35,7 +36,9 @@ struct FollowCommand {
 
 class PathFollower {
  public:
-  explicit PathFollower(const PathFollowerSettings& settings = {});
+  // Its arrays (the path) come from `memory`, which must outlive it.
+  explicit PathFollower(const PathFollowerSettings& settings = {},
+                        std::pmr::memory_resource* memory = std::pmr::get_default_resource());
   // Waypoints to visit in order, starting from `from` (the character's
   // position). Finite values only; at least one waypoint.
   Status set_path(Vec2 from, std::span<const Vec2> waypoints);
@@ -44,6 +47,10 @@ class PathFollower {
   const PathFollowerSettings& settings() const { return settings_; }
   std::span<const Vec2> points() const { return points_; }
   bool has_path() const { return points_.size() >= 2; }
+  // Bytes its arrays hold (by capacity), besides the object.
+  size_t memory_size() const {
+    return points_.capacity() * sizeof(Vec2) + cumulative_.capacity() * sizeof(float);
+  }
 
   // The command for a character at `position` that needs `stopping_distance`
   // metres to come to a stand (Controller::stopping_distance()).
@@ -57,8 +64,8 @@ class PathFollower {
 
  private:
   PathFollowerSettings settings_;
-  std::vector<Vec2> points_;  // from, then the waypoints
-  std::vector<float> cumulative_;  // arc length at each point
+  std::pmr::vector<Vec2> points_;  // from, then the waypoints
+  std::pmr::vector<float> cumulative_;  // arc length at each point
   int segment_ = 0;               // progress: current segment index
   int look_segment_ = 0;          // segment of the last lookahead point
   float last_heading_ = 0.0f;
