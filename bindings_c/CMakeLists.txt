@@ -93,9 +93,9 @@ if(GAIT_BUILD_TESTS)
 
   # The whole flow and every error path, one program per area, each on the
   # built-in walker baked once: c_api.suite.asset, .envelope, .controller,
-  # .path_follower, .errors.
+  # .path_follower, .errors, .engine (root motion, events, state, memory, batches).
   set(GAIT_C_SUITE_TESTS "")
-  foreach(area asset envelope controller path_follower errors)
+  foreach(area asset envelope controller path_follower errors engine)
     gait_c_test_program(gait_c_api_${area}_tests tests/c_api_${area}_test.c)
     add_test(NAME c_api.suite.${area} COMMAND gait_c_api_${area}_tests)
     list(APPEND GAIT_C_SUITE_TESTS c_api.suite.${area})

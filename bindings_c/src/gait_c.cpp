@@ -1485,7 +1485,7 @@ GAIT_API gait_result gait_controller_tick_batch_parallel(gait_controller* const*
                                              inputs[i].heading, &report);
         c->last_tick = report;
         if (report.clamped && c->logger.func) {
-          char text[96];
+          char text[160];
           std::snprintf(text, sizeof text, "gait_controller_tick_batch_parallel: [%zu]: dt %g s was clamped to max_tick",
                         i, static_cast<double>(inputs[i].dt));
           c->logger.func(GAIT_LOG_LEVEL_WARNING, text, c->logger.user_data);
