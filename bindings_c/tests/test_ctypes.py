@@ -110,7 +110,26 @@ class ControllerDesc(C.Structure):
             "max_substep", "max_tick", "requery_interval", "stride_rate", "turn_rate",
             "facing_rate", "cadence_rate")
     ] + [("start_position", Vec2), ("start_heading", C.c_float), ("allocator", Allocator),
-         ("logger", Logger)]
+         ("logger", Logger), ("root_motion", C.c_int32)]
+
+
+class RootDelta(C.Structure):
+    _fields_ = [("translation", Vec2), ("yaw", C.c_float)]
+
+
+class FootEvent(C.Structure):
+    _fields_ = [("side", C.c_int), ("type", C.c_int), ("time", C.c_float),
+                ("position", C.c_float * 3), ("speed", C.c_float), ("phase", C.c_int),
+                ("cycle_phase", C.c_float)]
+
+
+class TickInput(C.Structure):
+    _fields_ = [("dt", C.c_float), ("velocity", Vec2), ("heading", C.c_float)]
+
+
+ROOT_MOTION_PATH = 1
+BUFFER_TOO_SMALL = 8
+FOOT_EVENT_PLANT = 0
 
 
 class FootState(C.Structure):
@@ -160,6 +179,15 @@ def load_library(path):
         "gait_controller_get_state": (C.c_int, [C.c_void_p, P(ControllerState), P(Error)]),
         "gait_controller_get_local_pose": (
             C.c_int, [C.c_void_p, P(Transform), C.c_int32, P(C.c_int32), P(Error)]),
+        "gait_controller_tick": (C.c_int, [C.c_void_p, P(TickInput), P(Error)]),
+        "gait_controller_get_root": (C.c_int, [C.c_void_p, P(Transform), P(Error)]),
+        "gait_controller_get_root_delta": (C.c_int, [C.c_void_p, P(RootDelta), P(Error)]),
+        "gait_controller_get_events": (
+            C.c_int, [C.c_void_p, P(FootEvent), C.c_int32, P(C.c_int32), P(Error)]),
+        "gait_controller_save_state": (
+            C.c_int, [C.c_void_p, C.c_void_p, C.c_size_t, P(C.c_size_t), P(Error)]),
+        "gait_controller_load_state": (C.c_int, [C.c_void_p, C.c_void_p, C.c_size_t, P(Error)]),
+        "gait_controller_get_memory_size": (C.c_int, [C.c_void_p, P(C.c_size_t), P(Error)]),
         "gait_path_follower_create": (C.c_int, [P(FollowerDesc), P(C.c_void_p), P(Error)]),
         "gait_path_follower_destroy": (C.c_int, [C.c_void_p]),
         "gait_path_follower_set_target": (C.c_int, [C.c_void_p, Vec2, Vec2, P(Error)]),
@@ -260,6 +288,64 @@ def walk_to(lib, f, asset, target, label, max_seconds=40.0):
     lib.gait_controller_destroy(controller)
 
 
+def engine_loop(lib, f, asset):
+    """A game loop as an engine runs it: the capsule moved by the root delta
+    (path root), footprints from the events, a save and a restore that
+    replays the same ticks bit for bit."""
+    desc = ControllerDesc()
+    desc.asset = asset
+    desc.root_motion = ROOT_MOTION_PATH
+    c = C.c_void_p()
+    err, buf = new_error()
+    f.check(lib.gait_controller_create(C.byref(desc), C.byref(c), C.byref(err)) == OK,
+            "path-root controller: " + buf.value.decode())
+    capsule = [0.0, 0.0]
+    delta = RootDelta()
+    events = (FootEvent * 32)()
+    n = C.c_int32()
+    plants = 0
+    blob = None
+    after_save = []
+    for i in range(600):
+        lib.gait_controller_tick(c, C.byref(TickInput(DT, Vec2(0.0, 1.2), 0.0)), None)
+        f.check(lib.gait_controller_get_root_delta(c, C.byref(delta), None) == OK, "root delta")
+        capsule[0] += delta.translation.x
+        capsule[1] += delta.translation.z
+        f.check(lib.gait_controller_get_events(c, events, 32, C.byref(n), None) == OK, "events")
+        plants += sum(1 for e in events[:n.value] if e.type == FOOT_EVENT_PLANT)
+        if i == 300:
+            size = C.c_size_t()
+            f.check(lib.gait_controller_save_state(c, None, 0, C.byref(size), None)
+                    == BUFFER_TOO_SMALL, "save_state gives its size")
+            blob = (C.c_uint8 * size.value)()
+            f.check(lib.gait_controller_save_state(c, blob, size, C.byref(size), None) == OK,
+                    "save_state")
+        elif i > 300:
+            after_save.append((delta.translation.x, delta.translation.z, delta.yaw))
+    root = Transform()
+    lib.gait_controller_get_root(c, C.byref(root), None)
+    f.check(abs(root.translation[0] - capsule[0]) < 1e-3 and
+            abs(root.translation[2] - capsule[1]) < 1e-3,
+            "the capsule moved by the deltas is where the root is")
+    f.check(plants >= 10, "footprints: %d plants in 10 s" % plants)
+    f.check(lib.gait_controller_load_state(c, blob, len(blob), C.byref(err)) == OK,
+            "load_state: " + buf.value.decode())
+    replay = []
+    for i in range(len(after_save)):
+        lib.gait_controller_tick(c, C.byref(TickInput(DT, Vec2(0.0, 1.2), 0.0)), None)
+        lib.gait_controller_get_root_delta(c, C.byref(delta), None)
+        replay.append((delta.translation.x, delta.translation.z, delta.yaw))
+    f.check(replay == after_save, "the restored controller replays the same root motion")
+    blob[0] = 0
+    f.check(lib.gait_controller_load_state(c, blob, len(blob), C.byref(err)) != OK and
+            b"tag" in buf.value, "a damaged state is refused: %r" % buf.value)
+    mem = C.c_size_t()
+    f.check(lib.gait_controller_get_memory_size(c, C.byref(mem), None) == OK and mem.value > 0,
+            "memory size")
+    print("engine loop: %d plants, state %d bytes, controller %d bytes" % (plants, len(blob), mem.value))
+    lib.gait_controller_destroy(c)
+
+
 def test_data_file(rel):
     base = os.environ.get("GAIT_TEST_DATA") or os.path.join(HERE, "..", "..", "..", "shared", "data")
     path = os.path.normpath(os.path.join(base, rel))
@@ -310,6 +396,7 @@ def main():
         speeds = Range()
         r = lib.gait_asset_speed_range(walker, 0.0, C.byref(speeds), None)
         f.check(r in (OK, NOT_FOUND), "speed_range")
+        engine_loop(lib, f, walker)
         if r == OK and speeds.max > 0.1:
             walk_to(lib, f, walker, (0.0, 2.5), "builtin walker")
             walked += 1

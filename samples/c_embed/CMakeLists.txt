@@ -16,7 +16,7 @@ if(GAIT_BUILD_TESTS)
   add_test(NAME c_api.c_embed COMMAND c_embed --seconds 20)
   set_tests_properties(c_api.c_embed PROPERTIES
     LABELS "c_api;samples" TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "alice completed [0-9]+ lap")
+    PASS_REGULAR_EXPRESSION "alice completed [0-9]+ lap.* in [1-9][0-9]* footsteps.*bob restored from a [0-9]+-byte save")
   # A real clip (test data beside the project): both characters finish at
   # least one lap of their square.
   if(DEFINED ENV{GAIT_TEST_DATA})

@@ -10,6 +10,12 @@
  * Without --asset or --source the built-in walker is baked on a small grid.
  * The update computes all commands first, then ticks every controller with
  * one gait_controller_tick_batch() call, as an engine's job system would.
+ * Each entity has a capsule that the engine moves by the controller's root
+ * delta (the smooth path root) and hands back with
+ * gait_controller_set_position(), as a physics step would; footsteps come
+ * from the events; halfway through, the engine quicksaves every controller
+ * (gait_controller_save_state) and at the end it restores them and checks
+ * that the capsules are back where they were.
  * Exit status: 0 when no Gait call failed. */
 #include <math.h>
 #include <stdio.h>
@@ -31,6 +37,11 @@ typedef struct entity {
   gait_transform root;
   gait_transform* local_pose;
   gait_mat4* model_pose;
+  gait_vec2 capsule;          /* the engine's own position of the character */
+  int footsteps;              /* plants seen in the events */
+  unsigned char* save;        /* the quicksave */
+  size_t save_size;
+  gait_vec2 capsule_at_save;
 } entity;
 
 typedef struct engine {
@@ -99,6 +110,8 @@ static int spawn(engine* e, entity* en, const char* name, gait_vec2 at, float he
   cd.asset = e->asset;
   cd.start_position = at;
   cd.start_heading = heading;
+  cd.root_motion = GAIT_ROOT_MOTION_PATH; /* the capsule follows the path, not the sway */
+  en->capsule = at;
   if (!check(e, gait_controller_create(&cd, &en->controller, &e->err), "creating a controller"))
     return 0;
   memset(&fd, 0, sizeof fd);
@@ -148,8 +161,66 @@ static int update(engine* e, float dt) {
     inputs[i].velocity = cmd.velocity;
     inputs[i].heading = cmd.heading;
   }
-  return check(e, gait_controller_tick_batch(controllers, inputs, ENTITIES, results, &e->err),
-               "tick");
+  if (!check(e, gait_controller_tick_batch(controllers, inputs, ENTITIES, results, &e->err),
+             "tick"))
+    return 0;
+  /* Physics: the capsule moves by the root delta (a wall could stop it
+   * here), and the controller is told where it really is. */
+  for (i = 0; i < ENTITIES; ++i) {
+    entity* en = &e->entities[i];
+    gait_root_delta d;
+    gait_foot_event events[32];
+    int32_t n = 0, k;
+    if (!check(e, gait_controller_get_root_delta(en->controller, &d, &e->err), "root delta") ||
+        !check(e, gait_controller_get_events(en->controller, events, 32, &n, &e->err), "events"))
+      return 0;
+    en->capsule.x += d.translation.x;
+    en->capsule.z += d.translation.z;
+    if (!check(e, gait_controller_set_position(en->controller, en->capsule, &e->err), "sync"))
+      return 0;
+    for (k = 0; k < n; ++k) en->footsteps += events[k].type == GAIT_FOOT_EVENT_PLANT;
+  }
+  return 1;
+}
+
+/* Quicksave: every controller's state into the engine's own buffers. */
+static int quicksave(engine* e) {
+  int i;
+  for (i = 0; i < ENTITIES; ++i) {
+    entity* en = &e->entities[i];
+    size_t size = 0;
+    if (gait_controller_save_state(en->controller, NULL, 0, &size, &e->err) !=
+        GAIT_RESULT_BUFFER_TOO_SMALL)
+      return check(e, GAIT_RESULT_INTERNAL, "sizing the save");
+    en->save = (unsigned char*)malloc(size);
+    if (!en->save) return 0;
+    if (!check(e, gait_controller_save_state(en->controller, en->save, size, &en->save_size,
+                                             &e->err), "quicksave"))
+      return 0;
+    en->capsule_at_save = en->capsule;
+  }
+  return 1;
+}
+
+static int quickload(engine* e) {
+  int i;
+  for (i = 0; i < ENTITIES; ++i) {
+    entity* en = &e->entities[i];
+    gait_transform root;
+    if (!check(e, gait_controller_load_state(en->controller, en->save, en->save_size, &e->err),
+               "quickload") ||
+        !check(e, gait_controller_get_root(en->controller, &root, &e->err), "root"))
+      return 0;
+    en->capsule.x = root.translation[0];
+    en->capsule.z = root.translation[2];
+    printf("%s restored from a %zu-byte save: at (%.2f, %.2f), saved at (%.2f, %.2f)\n", en->name,
+           en->save_size, en->capsule.x, en->capsule.z, en->capsule_at_save.x,
+           en->capsule_at_save.z);
+    if (fabsf(en->capsule.x - en->capsule_at_save.x) > 1e-4f ||
+        fabsf(en->capsule.z - en->capsule_at_save.z) > 1e-4f)
+      return 0;
+  }
+  return 1;
 }
 
 /* What a renderer would read each frame. */
@@ -200,6 +271,7 @@ int main(int argc, char** argv) {
   frames = (int)(seconds / dt);
   for (frame = 1; frame <= frames; ++frame) {
     if (!update(&e, dt) || !render(&e)) goto shutdown;
+    if (frame == frames / 2 && !quicksave(&e)) goto shutdown;
     if (frame % 30 == 0) {
       printf("t=%6.2f", frame * dt);
       for (i = 0; i < ENTITIES; ++i) {
@@ -211,8 +283,9 @@ int main(int argc, char** argv) {
     }
   }
   for (i = 0; i < ENTITIES; ++i)
-    printf("%s completed %d lap(s) of a %.1f m square\n", e.entities[i].name, e.entities[i].laps,
-           side);
+    printf("%s completed %d lap(s) of a %.1f m square in %d footsteps\n", e.entities[i].name,
+           e.entities[i].laps, side, e.entities[i].footsteps);
+  if (!quickload(&e)) goto shutdown;
   ok = 1;
 
 shutdown:
@@ -221,6 +294,7 @@ shutdown:
     gait_controller_destroy(e.entities[i].controller);
     free(e.entities[i].local_pose);
     free(e.entities[i].model_pose);
+    free(e.entities[i].save);
   }
   gait_asset_destroy(e.asset);
   return ok ? EXIT_SUCCESS : EXIT_FAILURE;
