@@ -44,8 +44,20 @@ if(GAIT_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# README command one's main job, end to end.
 find_package(Python3 COMPONENTS Interpreter)
+# Every ```c and ```cpp block of the API pages compiles (C99 and C++20).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.snippets
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_snippets.py
+                   ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER}
+                   "${PROJECT_SOURCE_DIR}/sdk/include\;${PROJECT_SOURCE_DIR}/bindings_c/include"
+                   ${PROJECT_BINARY_DIR}/test_tmp/doc_snippets
+                   ${PROJECT_SOURCE_DIR}/docs/cpp-api.md ${PROJECT_SOURCE_DIR}/docs/c-api.md
+                   ${PROJECT_SOURCE_DIR}/docs/engine-integration.md)
+  set_tests_properties(docs.snippets PROPERTIES LABELS docs TIMEOUT 300)
+endif()
+
+# README command one's main job, end to end.
 if(Python3_Interpreter_FOUND)
   add_test(NAME demo.end_to_end
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/demo/check_demo.py
