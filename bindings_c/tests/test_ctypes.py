@@ -222,6 +222,10 @@ def small_box():
     return Box(Axis(-pi, pi, 9), Axis(0.0, 2.5, 9), Axis(-pi, pi, 5), Axis(0.6, 1.6, 3), -1)
 
 
+# Callbacks the library keeps (loggers), alive until the end of the run.
+CALLBACKS = []
+
+
 def bake(lib, f, source=None, logs=None):
     desc = BakeDesc()
     desc.struct_size = C.sizeof(BakeDesc)
@@ -233,6 +237,9 @@ def bake(lib, f, source=None, logs=None):
     desc.progress = on_progress
     if logs is not None:
         on_log = LOG(lambda level, msg, user: logs.append((level, msg.decode())))
+        # The asset and its controllers log through it for as long as they
+        # live; ctypes frees the thunk with its last Python reference.
+        CALLBACKS.append(on_log)
         desc.logger = Logger(on_log, None)
     asset = C.c_void_p()
     err, buf = new_error()
