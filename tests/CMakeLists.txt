@@ -50,7 +50,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME docs.snippets
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_snippets.py
                    ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER}
-                   "${PROJECT_SOURCE_DIR}/sdk/include\;${PROJECT_SOURCE_DIR}/bindings_c/include"
+                   "${PROJECT_SOURCE_DIR}/sdk/include;${PROJECT_SOURCE_DIR}/bindings_c/include"
                    ${PROJECT_BINARY_DIR}/test_tmp/doc_snippets
                    ${PROJECT_SOURCE_DIR}/docs/cpp-api.md ${PROJECT_SOURCE_DIR}/docs/c-api.md
                    ${PROJECT_SOURCE_DIR}/docs/engine-integration.md)

@@ -376,12 +376,16 @@ static void test_allocator_and_lifetime(void) {
   fd.allocator = hooks_of(&follower_hooks);
   CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_create(&fd, &f, NULL));
   CHECK(follower_hooks.allocs >= 1);
-  /* Ticks and queries allocate nothing through the hooks. */
+  /* The path is the follower's: set_target allocates it through the
+   * follower's hooks. Ticks and queries then allocate nothing through any. */
   {
-    const long before = asset_hooks.allocs + ctl_hooks.allocs + follower_hooks.allocs;
+    const long follower_before = follower_hooks.allocs;
+    long before;
     gait_range r;
     gait_vec2 from = {0.0f, 0.0f}, to = {0.0f, 2.0f};
     CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_set_target(f, from, to, NULL));
+    CHECK(follower_hooks.allocs > follower_before);
+    before = asset_hooks.allocs + ctl_hooks.allocs + follower_hooks.allocs;
     for (i = 0; i < 30; ++i) {
       CHECK(tick(inherits, DT, 0.0f, 1.0f, 0.0f));
       CHECK_RESULT(GAIT_RESULT_OK, gait_path_follower_step(f, own, DT, NULL, NULL));
