@@ -398,6 +398,7 @@ static void test_tick_batch_parallel(void) {
   gait_controller* one[kN];
   gait_controller* two[kN];
   gait_controller* jobs[kN];
+  gait_controller* kept;
   gait_tick_input in[kN];
   gait_result results[kN];
   gait_batch_desc bd;
@@ -453,6 +454,7 @@ static void test_tick_batch_parallel(void) {
   CHECK_RESULT(GAIT_RESULT_OK, gait_controller_tick_batch_parallel(NULL, NULL, 0, NULL, &bd, NULL));
   CHECK_RESULT(GAIT_RESULT_OK, gait_controller_tick_batch_parallel(two, in, kN, NULL, NULL, NULL));
   /* Bad entries fail alone, with the first one's message. */
+  kept = two[3];
   two[3] = NULL;
   in[7].dt = -1.0f;
   test_error_init(&e);
@@ -461,8 +463,7 @@ static void test_tick_batch_parallel(void) {
   CHECK(strstr(e.text, "[3]") != NULL);
   CHECK(results[0] == GAIT_RESULT_OK && results[3] == GAIT_RESULT_INVALID_ARGUMENT &&
         results[7] == GAIT_RESULT_INVALID_ARGUMENT && results[8] == GAIT_RESULT_OK);
-  two[3] = one[3];
-  one[3] = NULL;
+  two[3] = kept;
   for (i = 0; i < kN; ++i) {
     gait_controller_destroy(one[i]);
     gait_controller_destroy(two[i]);

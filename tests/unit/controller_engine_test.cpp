@@ -28,8 +28,15 @@ void* operator new(size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
+// The nothrow forms too (std::stable_sort's buffer is one): a sanitizer's
+// own nothrow new freed by the free() below would be a mismatch.
+void* operator new(size_t size, const std::nothrow_t&) noexcept {
+  ++g_global_news;
+  return std::malloc(size ? size : 1);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace gait {
 namespace {
