@@ -10,28 +10,16 @@
 #include <memory>
 #include <vector>
 
-#include "gait/offline/bake.h"
-#include "gait/offline/builtin_walker.h"
-#include "gait/offline/import.h"
-#include "gait/offline/cycle_analysis.h"
-#include "gait/offline/leg_map_detect.h"
 #include "gait/offline/path_eval.h"
 #include "gait/runtime/param_index.h"
+#include "walker_fixture.h"
 
 namespace gait {
 namespace {
 
 std::shared_ptr<const ParamIndex> walker_index() {
   static const std::shared_ptr<const ParamIndex> index = [] {
-    const Character ch = builtin_character();
-    Result<CycleAnalysis> a = analyze_cycle(ch, *detect_leg_map(ch.skeleton));
-    BakeOptions o;
-    o.box.turn.count = 9;
-    o.box.stride.count = 9;
-    o.box.facing.count = 5;
-    o.box.cadence.count = 3;
-    o.box.refine_levels = 0;
-    return *ParamIndex::build(bake(a->cycle, o)->asset);
+    return *ParamIndex::build(test::coarse_walker_asset());
   }();
   return index;
 }

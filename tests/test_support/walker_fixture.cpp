@@ -36,4 +36,17 @@ std::shared_ptr<const MotionAsset> small_walker_asset() {
   return a.ok() ? small_bake(a->cycle) : nullptr;
 }
 
+std::shared_ptr<const MotionAsset> coarse_walker_asset() {
+  Result<CycleAnalysis> a = walker_analysis();
+  if (!a.ok()) return nullptr;
+  BakeOptions o;
+  o.box.turn.count = 9;
+  o.box.stride.count = 9;
+  o.box.facing.count = 5;
+  o.box.cadence.count = 3;
+  o.box.refine_levels = 0;
+  Result<BakeResult> b = bake(a->cycle, o);
+  return b.ok() ? b->asset : nullptr;
+}
+
 }  // namespace gait::test

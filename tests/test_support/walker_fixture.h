@@ -23,5 +23,8 @@ ParamBox small_box();
 std::shared_ptr<const MotionAsset> small_bake(const Cycle& cycle);
 // The built-in walker baked on small_box().
 std::shared_ptr<const MotionAsset> small_walker_asset();
+// The walker baked over the default box on a coarse 9 x 9 x 5 x 3 grid, no
+// refinement (what the C tests' small bake desc asks for); null on failure.
+std::shared_ptr<const MotionAsset> coarse_walker_asset();
 
 }  // namespace gait::test
