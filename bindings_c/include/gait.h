@@ -806,7 +806,8 @@ typedef struct gait_batch_desc {
   int32_t threads;
   /* Controllers per job; 0 = 64. */
   int32_t job_size;
-  gait_job_system jobs; /* optional: the engine's own job system */
+  gait_job_system jobs; /* optional: the engine's own job system, or a
+                         * gait_thread_pool's (gait_thread_pool_get_job_system) */
 } gait_batch_desc;
 
 /* gait_controller_tick_batch() split over threads or the engine's job
@@ -821,6 +822,39 @@ GAIT_API gait_result gait_controller_tick_batch_parallel(gait_controller* const*
                                                          size_t count, gait_result* results,
                                                          const gait_batch_desc* desc,
                                                          gait_error* err);
+
+/* Threads kept from batch to batch, for callers without a job system of
+ * their own: started once and asleep between batches, where threads = n in
+ * gait_batch_desc starts n - 1 threads for every call (a cost that weighs
+ * on small batches: BM_Crowd in tests/bench/batch_bench.cpp). The calling
+ * thread of each batch takes jobs too, so a pool of `threads` starts
+ * threads - 1. One batch runs at a time (a second caller waits); never run
+ * a batch on the pool from inside one of its jobs. */
+typedef struct gait_thread_pool gait_thread_pool;
+
+typedef struct gait_thread_pool_desc {
+  uint32_t struct_size; /* 0 or sizeof(gait_thread_pool_desc) */
+  int32_t threads;      /* 1..64, the calling thread counted */
+  /* For the handle. The threads, their stacks and the pool's few words of
+   * state come from the system and C++ operator new. */
+  gait_allocator allocator;
+  gait_logger logger;
+} gait_thread_pool_desc;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad struct_size, threads outside 1..64,
+ * half an allocator), OUT_OF_MEMORY, UNSUPPORTED (the system refused a
+ * thread; nothing is left running). */
+GAIT_API gait_result gait_thread_pool_create(const gait_thread_pool_desc* desc,
+                                             gait_thread_pool** out, gait_error* err);
+
+/* Waits for a batch still running on it, then joins its threads. NULL is a
+ * no-op. Every batch desc that names the pool must be done with it. */
+GAIT_API gait_result gait_thread_pool_destroy(gait_thread_pool* pool);
+
+/* The pool as a job system, to put in gait_batch_desc.jobs. It stays valid
+ * until the pool is destroyed. Errors: INVALID_ARGUMENT (NULL). */
+GAIT_API gait_result gait_thread_pool_get_job_system(gait_thread_pool* pool,
+                                                     gait_job_system* out, gait_error* err);
 
 /* ---- path follower ------------------------------------------------------ */
 

@@ -398,7 +398,11 @@ static void test_tick_batch_parallel(void) {
   gait_controller* one[kN];
   gait_controller* two[kN];
   gait_controller* jobs[kN];
+  gait_controller* pooled[kN];
   gait_controller* kept;
+  gait_thread_pool* pool = NULL;
+  gait_thread_pool_desc pd;
+  gait_batch_desc pool_bd;
   gait_tick_input in[kN];
   gait_result results[kN];
   gait_batch_desc bd;
@@ -409,8 +413,16 @@ static void test_tick_batch_parallel(void) {
     one[i] = make_controller(g_walker);
     two[i] = make_controller(g_walker);
     jobs[i] = make_controller(g_walker);
+    pooled[i] = make_controller(g_walker);
   }
   memset(&bd, 0, sizeof bd);
+  memset(&pd, 0, sizeof pd);
+  pd.struct_size = sizeof pd;
+  pd.threads = 2;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_create(&pd, &pool, NULL));
+  memset(&pool_bd, 0, sizeof pool_bd);
+  pool_bd.job_size = 6;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_get_job_system(pool, &pool_bd.jobs, NULL));
   for (t = 0; t < 150; ++t) {
     for (i = 0; i < kN; ++i) {
       const float a = 0.1f * (float)i + 0.02f * (float)t;
@@ -428,13 +440,18 @@ static void test_tick_batch_parallel(void) {
     bd.jobs.run = run_jobs_in_reverse;
     bd.jobs.user_data = &g_jobs_run;
     CHECK_RESULT(GAIT_RESULT_OK, gait_controller_tick_batch_parallel(jobs, in, kN, NULL, &bd, NULL));
+    CHECK_RESULT(GAIT_RESULT_OK,
+                 gait_controller_tick_batch_parallel(pooled, in, kN, NULL, &pool_bd, NULL));
   }
+  gait_thread_pool_destroy(pool);
   CHECK(g_jobs_run == 150 * 14);
   for (i = 0; i < kN; ++i) {
     take_snapshot(one[i], &sa);
     take_snapshot(two[i], &sb);
     same &= same_snapshot(&sa, &sb);
     take_snapshot(jobs[i], &sb);
+    same &= same_snapshot(&sa, &sb);
+    take_snapshot(pooled[i], &sb);
     same &= same_snapshot(&sa, &sb);
   }
   CHECK(same);
@@ -468,7 +485,69 @@ static void test_tick_batch_parallel(void) {
     gait_controller_destroy(one[i]);
     gait_controller_destroy(two[i]);
     gait_controller_destroy(jobs[i]);
+    gait_controller_destroy(pooled[i]);
   }
+}
+
+static int32_t g_pool_hits[300];
+static void count_job(void* data, int32_t i) {
+  (void)data;
+  ++g_pool_hits[i]; /* each index is one job's alone */
+}
+
+static void test_thread_pool(void) {
+  gait_thread_pool_desc pd;
+  gait_thread_pool* pool = NULL;
+  gait_job_system js;
+  byte_counter bc;
+  test_error e;
+  int32_t i;
+  int ok = 1;
+  memset(&pd, 0, sizeof pd);
+  memset(&bc, 0, sizeof bc);
+  pd.struct_size = sizeof pd;
+  pd.threads = 4;
+  pd.allocator = bytes_hooks(&bc);
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_create(&pd, &pool, NULL));
+  CHECK(bc.allocs == 1 && bc.live > 0); /* the handle */
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_get_job_system(pool, &js, NULL));
+  CHECK(js.run != NULL);
+  js.run(300, count_job, NULL, js.user_data);
+  js.run(0, count_job, NULL, js.user_data);
+  js.run(1, count_job, NULL, js.user_data);
+  for (i = 0; i < 300; ++i) ok &= g_pool_hits[i] == (i == 0 ? 2 : 1);
+  CHECK(ok);
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_destroy(pool));
+  CHECK(bc.live == 0 && bc.frees == 1);
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_destroy(NULL));
+  /* Errors, each with its field. */
+  test_error_init(&e);
+  pool = NULL;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(NULL, &pool, &e.err));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(&pd, NULL, &e.err));
+  pd.threads = 0;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(&pd, &pool, &e.err));
+  CHECK(strstr(e.text, "threads") != NULL);
+  pd.threads = 65;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(&pd, &pool, &e.err));
+  pd.threads = 1;
+  pd.struct_size = 3;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(&pd, &pool, &e.err));
+  CHECK(strstr(e.text, "struct_size") != NULL);
+  pd.struct_size = 0;
+  pd.allocator.free = NULL;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_create(&pd, &pool, &e.err));
+  CHECK(strstr(e.text, "allocator") != NULL);
+  CHECK(pool == NULL);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_get_job_system(NULL, &js, &e.err));
+  /* A pool of one thread runs the jobs on the caller. */
+  memset(&pd.allocator, 0, sizeof pd.allocator);
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_create(&pd, &pool, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_thread_pool_get_job_system(pool, NULL, &e.err));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_thread_pool_get_job_system(pool, &js, NULL));
+  js.run(5, count_job, NULL, js.user_data);
+  CHECK(g_pool_hits[4] == 2 && g_pool_hits[5] == 1);
+  gait_thread_pool_destroy(pool);
 }
 
 int main(void) {
@@ -481,6 +560,7 @@ int main(void) {
       {"lod", test_lod},
       {"memory", test_memory},
       {"tick_batch_parallel", test_tick_batch_parallel},
+      {"thread_pool", test_thread_pool},
   };
   return run_walker_suite("gait_c_api_engine_tests", tests, sizeof tests / sizeof tests[0]);
 }

@@ -1,5 +1,6 @@
 // Batches of characters: single ticks against tick_batch() on 1 and 2
-// threads, and what each level of detail costs. Judge the threads by the
+// threads (started per call or kept in a ThreadPool), and what each level
+// of detail costs. Judge the threads by the
 // ratio of rates measured in one run: the machine's other load (CPU steal
 // on a shared host) moves absolute times between runs.
 #include <benchmark/benchmark.h>
@@ -51,17 +52,27 @@ void report(benchmark::State& state, int n) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// 0: one tick() per character; 1, 2: tick_batch() on that many threads.
+// threads 0: one tick() per character; 1, 2: tick_batch() on that many
+// threads, started for each call (pool 0) or kept in a ThreadPool (pool 1).
+// The 2-thread speed-up is the ratio of rates within one run: run with
+// --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true so
+// that the machine's other load falls on every variant alike.
 void BM_Crowd(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
+  const bool pooled = state.range(2) != 0;
   Crowd crowd(n, {});
-  for (int warm = 0; warm < 60; ++warm) {
-    crowd.commands();
-    (void)tick_batch(crowd.ptrs, crowd.inputs);
-  }
   BatchOptions o;
   o.threads = std::max(threads, 1);
+  std::unique_ptr<ThreadPool> pool;
+  if (pooled) {
+    pool = std::move(ThreadPool::create(o.threads).value());
+    o.jobs = pool.get();
+  }
+  for (int warm = 0; warm < 60; ++warm) {
+    crowd.commands();
+    (void)tick_batch(crowd.ptrs, crowd.inputs, o);
+  }
   for (auto _ : state) {
     crowd.commands();
     if (threads == 0) {
@@ -75,10 +86,14 @@ void BM_Crowd(benchmark::State& state) {
   report(state, n);
 }
 BENCHMARK(BM_Crowd)
-    ->ArgNames({"characters", "threads"})
-    ->Args({10000, 0})
-    ->Args({10000, 1})
-    ->Args({10000, 2})
+    ->ArgNames({"characters", "threads", "pool"})
+    ->Args({10000, 0, 0})
+    ->Args({10000, 1, 0})
+    ->Args({10000, 2, 0})
+    ->Args({10000, 2, 1})
+    ->Args({200, 1, 0})
+    ->Args({200, 2, 0})
+    ->Args({200, 2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <memory_resource>
+#include <mutex>
 #include <new>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -377,6 +380,78 @@ TEST(Batch, ThreadsAndJobSystemsGiveBitIdenticalResults) {
     ASSERT_EQ(std::memcmp(pa[i]->model_pose().data(), pc[i]->model_pose().data(),
                           pa[i]->model_pose().size_bytes()), 0) << i;
   }
+}
+
+TEST(ThreadPool, RunsEveryJobOnceAndTicksAsOneThreadDoes) {
+  ASSERT_NE(walker_index(), nullptr);
+  EXPECT_EQ(ThreadPool::create(0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(ThreadPool::create(65).status().code(), StatusCode::kInvalidArgument);
+  auto pool = ThreadPool::create(3);
+  ASSERT_TRUE(pool.ok()) << pool.status().to_string();
+  EXPECT_EQ((*pool)->threads(), 3);
+  // Every job exactly once, over many rounds of every size (0 and 1 too),
+  // and on more than the calling thread.
+  std::vector<std::atomic<int>> hits(97);
+  std::mutex m;
+  std::set<std::thread::id> seen;
+  struct Data {
+    std::vector<std::atomic<int>>* hits;
+    std::mutex* m;
+    std::set<std::thread::id>* seen;
+  } d{&hits, &m, &seen};
+  auto job = [](void* data, int i) {
+    Data* x = static_cast<Data*>(data);
+    (*x->hits)[static_cast<size_t>(i)].fetch_add(1);
+    // Long enough for the workers to wake before the calling thread is done.
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    std::lock_guard lock(*x->m);
+    x->seen->insert(std::this_thread::get_id());
+  };
+  for (int round = 0; round < 200; ++round) {
+    const int n = round % 98;
+    for (auto& h : hits) h.store(0);
+    (*pool)->run(n, job, &d);
+    for (int i = 0; i < 97; ++i) ASSERT_EQ(hits[static_cast<size_t>(i)].load(), i < n ? 1 : 0) << round;
+  }
+  EXPECT_GE(seen.size(), 2u);
+  // Two callers at once: each batch still runs whole.
+  for (auto& h : hits) h.store(0);
+  std::vector<std::atomic<int>> other(97);
+  Data d2{&other, &m, &seen};
+  std::thread t([&] {
+    for (int r = 0; r < 50; ++r) (*pool)->run(97, job, &d2);
+  });
+  for (int r = 0; r < 50; ++r) (*pool)->run(97, job, &d);
+  t.join();
+  for (int i = 0; i < 97; ++i) {
+    EXPECT_EQ(hits[static_cast<size_t>(i)].load(), 50) << i;
+    EXPECT_EQ(other[static_cast<size_t>(i)].load(), 50) << i;
+  }
+  // A batch through the pool is bit-identical to single ticks.
+  constexpr int kN = 40;
+  std::vector<std::unique_ptr<Controller>> a, b;
+  std::vector<Controller*> pa, pb;
+  for (int i = 0; i < kN; ++i) {
+    a.push_back(make());
+    b.push_back(make());
+    pa.push_back(a.back().get());
+    pb.push_back(b.back().get());
+  }
+  BatchOptions o;
+  o.jobs = pool->get();
+  o.job_size = 3;
+  std::vector<TickInput> in(kN);
+  for (int t = 0; t < 120; ++t) {
+    for (int i = 0; i < kN; ++i) {
+      const float ang = 0.07f * i + 0.02f * t;
+      in[static_cast<size_t>(i)] = {kDt, Vec2(std::sin(ang), std::cos(ang)), ang};
+      ASSERT_TRUE(pa[i]->tick(in[i].dt, in[i].velocity, in[i].heading).ok());
+    }
+    ASSERT_TRUE(tick_batch(pb, in, o).ok());
+  }
+  for (int i = 0; i < kN; ++i)
+    ASSERT_EQ(std::memcmp(pa[i]->model_pose().data(), pb[i]->model_pose().data(),
+                          pa[i]->model_pose().size_bytes()), 0) << i;
 }
 
 TEST(Batch, BadEntriesFailAloneAndBadOptionsTickNothing) {

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -39,6 +42,99 @@ struct Batch {
 };
 
 }  // namespace
+
+// Written under `m` by run(), read by the workers after they saw `round`
+// change under it; `next` is the only thing shared while the jobs run.
+struct ThreadPool::Shared {
+  std::mutex batch;  // one run() at a time
+  std::mutex m;
+  std::condition_variable wake, done;
+  long round = 0;
+  bool stop = false;
+  Job job = nullptr;
+  void* data = nullptr;
+  int count = 0;
+  int pending = 0;  // workers still in this round
+  std::atomic<int> next{0};
+  std::vector<std::thread> workers;
+
+  void work() {
+    for (int j = next.fetch_add(1); j < count; j = next.fetch_add(1)) job(data, j);
+  }
+  void loop() {
+    long seen = 0;
+    for (;;) {
+      {
+        std::unique_lock lock(m);
+        wake.wait(lock, [&] { return stop || round != seen; });
+        if (stop) return;
+        seen = round;
+      }
+      work();
+      std::lock_guard lock(m);
+      if (--pending == 0) done.notify_one();
+    }
+  }
+  void shut_down() {
+    {
+      std::lock_guard lock(m);
+      stop = true;
+    }
+    wake.notify_all();
+    for (std::thread& t : workers) t.join();
+  }
+};
+
+Result<std::unique_ptr<ThreadPool>> ThreadPool::create(int threads) {
+  if (threads < 1 || threads > 64)
+    return Status(StatusCode::kInvalidArgument,
+                  "ThreadPool: threads must be 1..64, got " + std::to_string(threads));
+  auto shared = std::make_unique<Shared>();
+  shared->workers.reserve(static_cast<size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t) {
+    try {
+      shared->workers.emplace_back([s = shared.get()] { s->loop(); });
+    } catch (const std::system_error& e) {
+      shared->shut_down();
+      return Status(StatusCode::kUnsupported, "ThreadPool: the system refused to start thread " +
+                                                  std::to_string(t + 1) + " of " +
+                                                  std::to_string(threads) + ": " + e.what());
+    }
+  }
+  return std::unique_ptr<ThreadPool>(new ThreadPool(std::move(shared)));
+}
+
+ThreadPool::ThreadPool(std::unique_ptr<Shared> shared) : shared_(std::move(shared)) {}
+
+ThreadPool::~ThreadPool() {
+  std::lock_guard batch(shared_->batch);
+  shared_->shut_down();
+}
+
+int ThreadPool::threads() const { return static_cast<int>(shared_->workers.size()) + 1; }
+
+void ThreadPool::run(int job_count, Job job, void* data) {
+  if (job_count <= 0) return;
+  Shared& s = *shared_;
+  std::lock_guard batch(s.batch);
+  if (s.workers.empty() || job_count == 1) {
+    for (int j = 0; j < job_count; ++j) job(data, j);
+    return;
+  }
+  {
+    std::lock_guard lock(s.m);
+    s.job = job;
+    s.data = data;
+    s.count = job_count;
+    s.next.store(0);
+    s.pending = static_cast<int>(s.workers.size());
+    ++s.round;
+  }
+  s.wake.notify_all();
+  s.work();
+  std::unique_lock lock(s.m);
+  s.done.wait(lock, [&] { return s.pending == 0; });
+}
 
 Status tick_batch(std::span<Controller* const> controllers, std::span<const TickInput> inputs,
                   const BatchOptions& options, std::span<StatusCode> results) {
