@@ -32,6 +32,7 @@ bool Overlays::set(const std::string& name, bool on) {
   one("ik", &ik);
   one("capsules", &capsules);
   one("path", &path);
+  one("footprints", &footprints);
   one("params", &params);
   one("quality", &quality);
   one("region", &region);

@@ -23,6 +23,7 @@ struct Overlays {
   bool ik = true;         // IK goals: the ankle positions after repair
   bool capsules = false;  // leg collision capsules
   bool path = true;       // the path, the waypoints and the trail
+  bool footprints = true; // the last footsteps (plant events), per side
   bool params = true;     // the chosen deformation parameters
   bool quality = true;    // the current quality
   bool region = true;     // the valid-region slice with the current point

@@ -140,6 +140,23 @@ void App::draw_overlays_3d() {
       if (last) renderer_.draw_ring(at, 0.0f, 0.06f * s, Vec4(0.9f, 0.15f, 0.1f, 0.9f));
     }
   }
+  if (overlays_.footprints) {
+    // A heel and a ball of the foot ahead of it, along the body's facing at
+    // the plant; the older, the fainter. Left blue, right red (as the
+    // leg capsules).
+    const std::vector<Footprint>& prints = session_.footprints();
+    for (size_t i = 0; i < prints.size(); ++i) {
+      const Footprint& f = prints[i];
+      const float age = static_cast<float>(prints.size() - 1 - i) / WalkSession::kMaxFootprints;
+      const float alpha = 0.85f - 0.6f * age;
+      const Vec4 col = f.side == Side::kLeft ? Vec4(0.15f, 0.45f, 1.0f, alpha)
+                                             : Vec4(1.0f, 0.25f, 0.2f, alpha);
+      const Vec3 ahead(std::sin(f.heading), 0.0f, std::cos(f.heading));
+      const Vec3 heel(f.position.x, 0.005f, f.position.z);
+      renderer_.draw_ring(heel, 0.0f, 0.045f * s, col);
+      renderer_.draw_ring(heel + 0.1f * s * ahead, 0.0f, 0.06f * s, col);
+    }
+  }
   for (int side = 0; side < kSideCount; ++side) {
     const FootState& f = c.foot(static_cast<Side>(side));
     if (overlays_.phase)
@@ -345,6 +362,7 @@ void App::draw_panel() {
       box("IK goals", &overlays_.ik);
       box("leg capsules", &overlays_.capsules);
       box("path", &overlays_.path);
+      box("footprints", &overlays_.footprints);
       box("parameters", &overlays_.params);
       box("quality", &overlays_.quality);
       box("valid region", &overlays_.region);

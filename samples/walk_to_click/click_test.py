@@ -24,6 +24,7 @@ import struct
 import subprocess
 import sys
 import time
+import zlib
 
 SKIP = 77
 # Plain clicks, each walked to the end before the next; then one
@@ -146,6 +147,131 @@ def png_size(path):
     if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
         return None
     return struct.unpack(">II", head[16:24])
+
+
+def read_png_rgb(path):
+    """(width, height, rows) of an 8-bit RGB or RGBA PNG, rows[y][x] = (r, g, b)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        return None
+    pos, idat, w, h, channels = 8, b"", 0, 0, 0
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            if depth != 8 or ctype not in (2, 6) or interlace:
+                return None
+            channels = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = w * channels
+    rows, prev = [], bytearray(stride)
+    for y in range(h):
+        kind = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - channels] if i >= channels else 0
+            b = prev[i]
+            c = prev[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[i] = (line[i] + pred) & 255
+        rows.append([tuple(line[x * channels:x * channels + 3]) for x in range(w)])
+        prev = line
+    return w, h, rows
+
+
+def to_segment(p, a, b):
+    """Distance from p to the segment ab (2D)."""
+    ab = (b[0] - a[0], b[1] - a[1])
+    ll = ab[0] ** 2 + ab[1] ** 2
+    u = 0.0 if ll == 0 else max(0.0, min(1.0, ((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / ll))
+    return dist(p, (a[0] + u * ab[0], a[1] + u * ab[1]))
+
+
+def check_footprints(state, shot_path, problems):
+    """The footsteps the state records: enough, alternating, on the ground,
+    beside the trail walked, and drawn in their side's colour in the screenshot."""
+    c = state["character"]
+    prints = c.get("footprints", [])
+    total = c.get("footprints_total", 0)
+    walked = 0.0
+    at = (0.0, 0.0)
+    for t in c["targets"]:
+        walked += dist(at, t["position"])
+        at = t["position"]
+    print(f"footprints: {total} plants over {walked:.1f} m of straight lines between targets "
+          f"({len(prints)} kept)")
+    # A plant at least every 1 m walked (a walking step is 0.5-0.9 m).
+    if total < walked / 1.0:
+        problems.append(f"{total} footsteps recorded over {walked:.1f} m walked")
+    if len(prints) < 2:
+        return
+    alternating = sum(1 for a, b in zip(prints, prints[1:]) if a["side"] != b["side"])
+    if alternating < 0.9 * (len(prints) - 1):
+        problems.append(f"only {alternating} of {len(prints) - 1} consecutive footsteps "
+                        "change side")
+    # Where the character walked: within 0.4 m of its trail (the root every
+    # 5 cm; a foot lands beside the root and at most half a step ahead).
+    trail = [tuple(p) for p in c.get("trail", [])]
+    if len(trail) < 2:
+        problems.append("the state has no trail")
+        return
+    for f in prints:
+        x, y, z = f["position"]
+        if abs(y) > 0.02:
+            problems.append(f"a footstep at ({x:.2f}, {y:.3f}, {z:.2f}) is not on the ground")
+            break
+        off = min(to_segment((x, z), a, b) for a, b in zip(trail, trail[1:]))
+        if off > 0.4:
+            problems.append(f"a footstep at ({x:.2f}, {z:.2f}) is {off:.2f} m from the trail walked")
+            break
+    # Drawn: at the heel of each footstep not under the standing character
+    # (the last six), most pixels of a 3x3 block are the side's colour, left
+    # blue, right red, in the last frame.
+    png = read_png_rgb(shot_path) if os.path.exists(shot_path) else None
+    if png is None:
+        problems.append(f"cannot read {shot_path} as an 8-bit RGB PNG")
+        return
+    w, h, rows = png
+    sx = w / state["window"]["width"]
+    sy = h / state["window"]["height"]
+    checked = matched = 0
+    for f in prints[:-6]:
+        p = project(state, f["position"][0], f["position"][2])
+        if p is None:
+            continue
+        px, py = round(p[0] * sx), round(p[1] * sy)
+        if not (2 <= px < w - 2 and 2 <= py < h - 2):
+            continue
+        if any(x0 - 4 <= p[0] <= x1 + 4 and y0 - 4 <= p[1] <= y1 + 4
+               for x0, y0, x1, y1 in state["ui_rects"]):
+            continue
+        left = f["side"] == "left"
+        good = 0
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                r, g, b = rows[py + dy][px + dx]
+                good += (b > r + 60) if left else (r > b + 60 and r > g + 40)
+        checked += 1
+        matched += good >= 5
+    print(f"footprints drawn: {matched} of {checked} checked heels show their side's colour")
+    if checked < 5:
+        problems.append(f"only {checked} footsteps could be looked for in the screenshot")
+    elif matched < 0.7 * checked:
+        problems.append(f"only {matched} of {checked} footsteps are drawn in their side's "
+                        "colour in the screenshot")
 
 
 def dist(a, b):
@@ -300,6 +426,8 @@ def main():
         problems.append(f"screenshot is {size[0]}x{size[1]}, the window "
                         f"{state['window']['framebuffer_width']}x"
                         f"{state['window']['framebuffer_height']}")
+    if size is not None:
+        check_footprints(state, shot_path, problems)
     if problems:
         fail("\n  ".join([""] + problems))
     print(f"PASS in {time.time() - t0:.1f} s; screenshot {shot_path}")

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   cli.add_option("--height", o.height, "window height (screen pixels)")->capture_default_str();
   cli.add_option("--overlays", overlays,
                  "comma-separated overlays to show, 'all' or 'none' (phase, locks, ik, capsules, "
-                 "path, params, quality, region, shadow, skeleton)");
+                 "path, footprints, params, quality, region, shadow, skeleton)");
   cli.add_option("--camera", camera, "camera yaw and pitch (degrees) and distance (m)")->expected(3);
   cli.add_flag("--follow", o.follow_camera, "the camera follows the character");
   cli.add_flag("--hide-panel", o.hide_panel, "hide the control panel");

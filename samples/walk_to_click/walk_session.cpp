@@ -231,6 +231,13 @@ Status WalkSession::update(float dt, float now) {
                              : yaw_of(controller_->root_transform().rotation);
       GAIT_RETURN_IF_ERROR(controller_->tick(h, Vec2(0.0f), command_.heading));
     }
+    for (const FootEvent& e : controller_->events()) {
+      if (e.type != FootEventType::kPlant) continue;
+      if (footprints_.size() == kMaxFootprints) footprints_.erase(footprints_.begin());
+      footprints_.push_back({e.side, e.position, yaw_of(controller_->root_transform().rotation),
+                             now - dt + h * static_cast<float>(k) + e.time});
+      ++footprints_total_;
+    }
     const Vec2 p = controller_->position();
     // Progress along the path: a waypoint is passed once the arc length
     // left is below its own distance to the end; all are on arrival.
@@ -287,6 +294,17 @@ nlohmann::json WalkSession::state_json() const {
                        {"reached_at", t.reached_at},
                        {"replaced", t.replaced}});
   j["targets"] = targets;
+  nlohmann::json prints = nlohmann::json::array();
+  for (const Footprint& f : footprints_)
+    prints.push_back({{"side", side_name(f.side)},
+                      {"position", {f.position.x, f.position.y, f.position.z}},
+                      {"heading", f.heading},
+                      {"time", f.time}});
+  j["footprints"] = prints;
+  nlohmann::json trail = nlohmann::json::array();
+  for (Vec2 p : trail_) trail.push_back(xz(p));
+  j["trail"] = trail;
+  j["footprints_total"] = footprints_total_;
   return j;
 }
 

@@ -77,6 +77,15 @@ struct TargetRecord {
   bool replaced = false;   // a plain click dropped it before it was reached
 };
 
+// A footstep, from the controller's plant events: where the foot was put
+// down and which way the body faced then.
+struct Footprint {
+  Side side = Side::kLeft;
+  Vec3 position{0.0f};  // world contact point (y = 0), m
+  float heading = 0.0f; // body yaw at the plant (rad)
+  float time = 0.0f;    // clock (s)
+};
+
 struct SessionSettings {
   float min_quality = 0.5f;
   PathFollowerSettings follower;  // speed = the maximum speed, facing mode
@@ -112,6 +121,9 @@ class WalkSession {
   const FollowCommand& last_command() const { return command_; }
   // Positions of the root, one every 5 cm walked (for the trail overlay).
   const std::vector<Vec2>& trail() const { return trail_; }
+  // The last footsteps (at most kMaxFootprints), oldest first.
+  static constexpr size_t kMaxFootprints = 400;
+  const std::vector<Footprint>& footprints() const { return footprints_; }
 
   // The character's state for --state-out.
   nlohmann::json state_json() const;
@@ -130,6 +142,8 @@ class WalkSession {
   std::vector<int> path_targets_;
   std::vector<float> to_end_;
   std::vector<Vec2> trail_;
+  std::vector<Footprint> footprints_;
+  long footprints_total_ = 0;
 };
 
 }  // namespace gait::sample
