@@ -40,7 +40,14 @@ p=docs/path-following.md
   echo "the swinging foot passing low, as in the source itself: B0 plays the source and"
   echo "has it too); planted drift is the largest ankle motion while a foot is"
   echo "Supporting; pops are the largest per-tick change of a joint's angular velocity"
-  echo "relative to the source cycle's own."
+  echo "relative to the source cycle's own. Contact skate is the soft-weighted skate of"
+  echo "the point the source has on the ground (the ankle in Landing, ankle and toe in"
+  echo "Supporting, the toe in Departing); joint speed peak is the fastest joint of any"
+  echo "tick in the world over the source's own fastest walking straight at its own"
+  echo "speed, and pop ticks the ticks with a joint above 1.5 x that peak; standing"
+  echo "motion is the largest motion of any joint after the controller reports standing"
+  echo '(the walk holds the stand 0.5 s after arrival). `gait suite --rate HZ` runs the'
+  echo "same at another tick rate."
   echo
 } > "$p"
 for entry in "${clips[@]}"; do

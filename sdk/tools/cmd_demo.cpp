@@ -179,6 +179,15 @@ void add_demo(CLI::App& app, int* exit_code) {
                     m.foot_skate_cm_s, b0->measures.foot_skate_cm_s, b1->measures.foot_skate_cm_s);
       std::cout << line;
       std::snprintf(line, sizeof line,
+                    "contacts: contact skate %.1f cm/s (B0 %.1f, B1 %.1f); joint speed peak "
+                    "%.2fx the source's (B0 %.2fx), %d ticks above 1.5x (B0 %d); motion after "
+                    "standing %.2f mm\n",
+                    m.foot_skate_contact_cm_s, b0->measures.foot_skate_contact_cm_s,
+                    b1->measures.foot_skate_contact_cm_s, m.joint_speed_peak_ratio,
+                    b0->measures.joint_speed_peak_ratio, m.pop_ticks, b0->measures.pop_ticks,
+                    m.standing_motion_mm);
+      std::cout << line;
+      std::snprintf(line, sizeof line,
                     "speed: bake %.0f samples/s on %d threads; follow %.0f ticks/s (with "
                     "measuring)\n",
                     st.seconds > 0 ? st.samples / st.seconds : 0.0, st.threads,

@@ -93,6 +93,7 @@ void add_follow(CLI::App& app, int* exit_code) {
   auto exp = std::make_shared<std::string>();
   auto min_quality = std::make_shared<float>(0.5f);
   auto max_time = std::make_shared<float>(0.0f);
+  auto rate = std::make_shared<float>(60.0f);
   opts->add_to(cmd);
   cmd->add_option("--path", *path, "path JSON: {\"waypoints\": [[x, z], ...], \"speed\": m/s, \"facing\": null|rad}")
       ->required();
@@ -106,6 +107,8 @@ void add_follow(CLI::App& app, int* exit_code) {
                   "simulated seconds before giving up (default: 3 x length / speed + 8, at most " +
                       std::to_string(static_cast<int>(kMaxFollowTime)) + ")")
       ->check(number_in(0.0, kMaxFollowTime, /*open_low=*/true));
+  cmd->add_option("--rate", *rate, "ticks per second of the walk and its measures (default 60)")
+      ->check(number_in(10.0, 1000.0));
   auto mesh = std::make_shared<std::string>();
   cmd->add_option("--mesh", *mesh,
                   "with --export: take the skinned mesh from this glTF (the file the asset was "
@@ -198,11 +201,13 @@ void add_follow(CLI::App& app, int* exit_code) {
                    "m/s at --min-quality %g): the character walks at most that fast\n",
                    path->c_str(), spec->speed, fastest, *min_quality);
     FollowOptions fo;
+    fo.dt = 1.0f / *rate;
     fo.max_time = *max_time;
     fo.record = !exp->empty();
     fo.record_max_time = kMaxExportSeconds;
     Result<FollowResult> g = simulate_follow(*index, *spec, fo);
     FollowOptions bo;
+    bo.dt = fo.dt;
     bo.max_time = *max_time;
     bo.controller.mode = ControllerMode::kPlaybackNoRepair;
     Result<FollowResult> b0 = simulate_follow(*index, *spec, bo);

@@ -1,4 +1,4 @@
-// gait suite [FILE|--builtin] [--markdown OUT.md] [--json OUT.json]
+// gait suite [FILE|--builtin] [--markdown OUT.md] [--json OUT.json] [--rate HZ]
 // The automated path-following scenarios, with baselines B0 and B1.
 #include <iostream>
 #include <memory>
@@ -27,11 +27,14 @@ void add_suite(CLI::App& app, int* exit_code) {
   auto md = std::make_shared<std::string>();
   auto json_out = std::make_shared<std::string>();
   auto randoms = std::make_shared<int>(20);
+  auto rate = std::make_shared<float>(60.0f);
   opts->add_to(cmd);
   cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
   cmd->add_option("--json", *json_out, "write every measure (JSON) here");
   cmd->add_option("--random", *randoms, "how many random click sequences")
       ->check(integer_in(0, 1000));
+  cmd->add_option("--rate", *rate, "ticks per second of every walk and its measures (default 60)")
+      ->check(number_in(10.0, 1000.0));
   cmd->callback([=] {
     if (const std::string e = opts->check(true); !e.empty()) {
       *exit_code = usage_error(e, "suite");
@@ -59,9 +62,10 @@ void add_suite(CLI::App& app, int* exit_code) {
     }
     std::ostringstream table;
     table << "| scenario | method | arrived | final err (m) | skate (cm/s) | stance skate (cm/s) | "
-             "planted drift (mm) | path err mean/max (m) | time / expected (s) | "
-             "pops (x source) | IK fail | collision ticks |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "contact skate (cm/s) | planted drift (mm) | path err mean/max (m) | "
+             "time / expected (s) | pops (x source) | joint speed peak (x source) | pop ticks | "
+             "standing motion (mm) | IK fail | collision ticks |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     nlohmann::ordered_json all = nlohmann::json::array();
     int failed = 0;
     for (const PathSpec& spec : standard_scenarios(*randoms)) {
@@ -73,6 +77,7 @@ void add_suite(CLI::App& app, int* exit_code) {
           {"B1", ControllerMode::kDeformNoRepair}};
       for (const auto& [name, mode] : methods) {
         FollowOptions fo;
+        fo.dt = 1.0f / *rate;
         fo.controller.mode = mode;
         Result<FollowResult> r = simulate_follow(*index, spec, fo);
         if (!r.ok()) {
@@ -83,10 +88,12 @@ void add_suite(CLI::App& app, int* exit_code) {
         if (mode == ControllerMode::kGait && !m.arrived) ++failed;
         table << "| " << spec.name << " | " << name << " | " << (m.arrived ? "yes" : "no")
               << " | " << fmt(m.final_error_m) << " | " << fmt(m.foot_skate_cm_s, 1) << " | "
-              << fmt(m.foot_skate_stance_cm_s, 1) << " | " << fmt(m.planted_drift_mm, 2) << " | "
-              << fmt(m.path_error_mean_m) << " / "
+              << fmt(m.foot_skate_stance_cm_s, 1) << " | " << fmt(m.foot_skate_contact_cm_s, 1)
+              << " | " << fmt(m.planted_drift_mm, 2) << " | " << fmt(m.path_error_mean_m) << " / "
               << fmt(m.path_error_max_m) << " | " << fmt(m.time_s, 1) << " / "
               << fmt(m.expected_time_s, 1) << " | " << fmt(m.pop_ratio, 1) << " | "
+              << fmt(m.joint_speed_peak_ratio, 2) << " | " << m.pop_ticks << " | "
+              << fmt(m.standing_motion_mm, 2) << " | "
               << fmt(100.0f * m.ik_failure_fraction, 1) << " % | " << m.leg_collision_ticks
               << " |\n";
         row[name] = nlohmann::json::parse(follow_report_json(m, nullptr, nullptr, -1));

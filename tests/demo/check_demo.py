@@ -10,14 +10,16 @@ print(run.stdout[-3000:])
 if run.returncode != 0:
     print(run.stderr, file=sys.stderr)
     sys.exit(f"gait demo exited with {run.returncode}")
-for line in ("== analyze", "== bake", "== follow", "== summary", "coverage:", "showcase path:"):
+for line in ("== analyze", "== bake", "== follow", "== summary", "coverage:", "showcase path:",
+             "contacts:"):
     assert line in run.stdout, f"demo output lacks '{line}'"
 analysis = json.loads((out / "analysis.json").read_text())
 assert analysis["frames"] == 37 and abs(analysis["fps"] - 30) < 0.5, analysis
 bake = json.loads((out / "bake.json").read_text())
 assert bake["samples"] > 70000 and bake["threads"] >= 1, bake
 report = json.loads((out / "follow_report.json").read_text())
-for key in ("arrived", "final_error_m", "foot_skate_cm_s", "planted_drift_mm", "baseline_b0", "baseline_b1"):
+for key in ("arrived", "final_error_m", "foot_skate_cm_s", "foot_skate_contact_cm_s", "planted_drift_mm",
+            "joint_speed_peak_ratio", "pop_ticks", "standing_motion_mm", "baseline_b0", "baseline_b1"):
     assert key in report, key
 assert report["nan_count"] == 0
 asset = (out / "asset.gait").read_bytes()

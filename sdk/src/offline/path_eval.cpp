@@ -8,11 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "gait/runtime/capsule.h"
+#include "gait/offline/motion_meter.h"
 
 namespace gait {
 namespace {
 
-constexpr float kSkateHeight = 0.033f;  // H of the soft-weighted skate (m)
 
 float path_length(std::span<const Vec2> pts) {
   float l = 0.0f;
@@ -121,6 +121,8 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   if (!index) return Status{StatusCode::kInvalidArgument, "follow: the ParamIndex is null"};
   if (!(o.dt >= 1e-4f && o.dt <= 1.0f))
     return Status{StatusCode::kInvalidArgument, "follow: dt must be 0.0001..1 s"};
+  if (!(o.hold_after_arrival >= 0.0f && o.hold_after_arrival <= 60.0f))
+    return Status{StatusCode::kInvalidArgument, "follow: hold_after_arrival must be 0..60 s"};
   if (!(o.max_time >= 0.0f && o.max_time <= kMaxFollowTime))
     return Status{StatusCode::kInvalidArgument,
                   "follow: max_time must be 0 (from the path) or at most " +
@@ -166,19 +168,15 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   const auto record_ticks = static_cast<int64_t>(std::floor(o.record_max_time / o.dt + 1e-3));
   PolylineDistance path_distance(reference);
 
-  // Reference heights of the contact points: their lowest in the cycle.
+  // The whole-body and contact measures; its reference heights of the
+  // contact points (their lowest in the cycle) serve the skate below too.
+  MotionMeter meter(asset, o.dt);
   int tip[kSideCount];
   float base_ankle[kSideCount], base_tip[kSideCount];
   for (int s = 0; s < kSideCount; ++s) {
-    const LegJoints& l = cyc.legs.legs[s];
-    tip[s] = asset.leg(static_cast<Side>(s)).tip;
-    base_ankle[s] = base_tip[s] = 1e9f;
-    for (int f = 0; f < cyc.frame_count; ++f) {
-      base_ankle[s] = std::min(base_ankle[s], asset.model(f)[l.foot].translation.y);
-      if (tip[s] != kNoJoint)
-        base_tip[s] = std::min(base_tip[s], asset.model(f)[tip[s]].translation.y);
-    }
-    if (tip[s] == kNoJoint) base_tip[s] = base_ankle[s];
+    tip[s] = meter.tip(static_cast<Side>(s));
+    base_ankle[s] = meter.base_ankle(static_cast<Side>(s));
+    base_tip[s] = meter.base_tip(static_cast<Side>(s));
   }
   // The source's own largest per-tick change of joint angular velocity.
   const int joints = cyc.joint_count();
@@ -254,11 +252,12 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       continue;
     }
     quality_sum += ctl.quality();
+    meter.add_tick(ctl);
     // Feet: skate, drift, ground, IK.
     for (int s = 0; s < kSideCount; ++s) {
       const LegJoints& l = cyc.legs.legs[s];
       const Vec3 pts[2] = {transform_point(root, model[l.foot].translation),
-                           transform_point(root, model[tip[s] != kNoJoint ? tip[s] : l.foot].translation)};
+                           transform_point(root, model[tip[s]].translation)};
       const float base[2] = {base_ankle[s], base_tip[s]};
       const FootState& f = ctl.foot(static_cast<Side>(s));
       for (int p = 0; p < 2; ++p) {
@@ -267,7 +266,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
         if (tick > 0 && h < kSkateHeight) {
           const Vec3 d = pts[p] - prev_pts[s][p];
           const float v = std::hypot(d.x, d.z) / o.dt;
-          const float sk = v * (2.0f - std::exp2(std::max(h, 0.0f) / kSkateHeight)) * o.dt;
+          const float sk = v * skate_weight(h) * o.dt;
           skate += sk;
           skate_phase[static_cast<int>(f.phase)] += sk;
         }
@@ -290,7 +289,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
         asset.leg(static_cast<Side>(s)).radii(radii);
         leg_capsules(model[l.upper].translation, model[l.lower].translation,
                      model[l.foot].translation,
-                     model[tip[s] != kNoJoint ? tip[s] : l.foot].translation, radii, caps[s]);
+                     model[tip[s]].translation, radii, caps[s]);
       }
       float sep = 1e9f;
       for (int x = 0; x < 3; ++x)
@@ -334,6 +333,16 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       break;
     }
   }
+  // Hold the stand a little longer: nothing may move (standing_motion_mm).
+  if (m.arrived) {
+    const auto hold = static_cast<int64_t>(std::ceil(o.hold_after_arrival / o.dt - 1e-3));
+    const float facing = yaw_of(ctl.root_transform().rotation);
+    for (int64_t k = 0; k < hold; ++k) {
+      GAIT_RETURN_IF_ERROR(ctl.tick(o.dt, Vec2(0.0f), facing));
+      meter.add_tick(ctl, /*count=*/false);
+    }
+  }
+  meter.finish(&m);
   result.record.dt = o.dt;
   m.time_s = static_cast<float>(static_cast<double>(ran) * o.dt);
   m.final_error_m = glm::length(ctl.position() - reference.back());
@@ -367,6 +376,7 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["path_length_m"] = m.path_length_m;
   j["foot_skate_cm_s"] = m.foot_skate_cm_s;
   j["foot_skate_stance_cm_s"] = m.foot_skate_stance_cm_s;
+  j["foot_skate_contact_cm_s"] = m.foot_skate_contact_cm_s;
   {
     nlohmann::ordered_json by_phase;
     for (int ph = 0; ph < kFootPhaseCount; ++ph)
@@ -379,6 +389,10 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["heading_response_s"] = m.heading_response_s;
   j["speed_response_s"] = m.speed_response_s;
   j["pop_ratio"] = m.pop_ratio;
+  j["joint_speed_peak_ratio"] = m.joint_speed_peak_ratio;
+  j["pop_ticks"] = m.pop_ticks;
+  j["source_joint_speed_peak_mps"] = m.source_joint_speed_peak_mps;
+  j["standing_motion_mm"] = m.standing_motion_mm;
   j["ik_failure_fraction"] = m.ik_failure_fraction;
   j["ik_max_residual_m"] = m.ik_max_residual_m;
   j["leg_collision_ticks"] = m.leg_collision_ticks;

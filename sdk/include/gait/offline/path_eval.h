@@ -55,6 +55,9 @@ float default_follow_time(float path_length_m, float speed_mps);
 
 struct FollowOptions {
   float dt = 1.0f / 60.0f;    // tick (s), 0.0001..1
+  // After arrival, ticks that hold the stand this long (s), measured for
+  // standing_motion_mm alone; 0..60.
+  float hold_after_arrival = 0.5f;
   // Simulated time limit (s), at most kMaxFollowTime; 0 = default_follow_time().
   float max_time = 0.0f;
   ControllerSettings controller;
@@ -77,6 +80,20 @@ struct FollowMeasures {
   float foot_skate_phase_cm_s[kFootPhaseCount] = {0.0f, 0.0f, 0.0f, 0.0f};
   // Landing + Supporting + Departing: the skate of feet in contact.
   float foot_skate_stance_cm_s = 0.0f;
+  // The skate of the point the source has on the ground (the measure of
+  // planted feet): the ankle in Landing, ankle and toe in Supporting, the
+  // toe in Departing, soft-weighted as foot_skate_cm_s, summed per foot,
+  // over the ticks at both ends of which that point is in contact.
+  float foot_skate_contact_cm_s = 0.0f;
+  // Joint speeds in the world: the largest of any joint in any tick, over
+  // the source's own largest when it walks straight at its own speed (at
+  // the same tick); and the ticks with a joint faster than 1.5 x that peak.
+  float joint_speed_peak_ratio = 0.0f;
+  int pop_ticks = 0;
+  float source_joint_speed_peak_mps = 0.0f;
+  // The largest motion of any joint (mm) after the controller reports
+  // standing, until it walks again (the hold after arrival included).
+  float standing_motion_mm = 0.0f;
   float planted_drift_mm = 0.0f;  // largest ankle motion while Supporting
   float path_error_mean_m = 0.0f;
   float path_error_max_m = 0.0f;
