@@ -267,6 +267,21 @@ int main(int argc, char** argv) {
   if (!spawn(&e, &e.entities[0], "alice", a, 0.0f, side) ||
       !spawn(&e, &e.entities[1], "bob", b, 1.5707963f, side)) /* bob starts facing +X */
     goto shutdown;
+  {
+    /* What the engine's memory budget sees. */
+    size_t asset_bytes = 0, controller_bytes = 0, state_bytes = 0;
+    if (!check(&e, gait_asset_get_memory_size(e.asset, &asset_bytes, &e.err), "asset memory") ||
+        !check(&e, gait_controller_get_memory_size(e.entities[0].controller, &controller_bytes, &e.err),
+               "controller memory"))
+      goto shutdown;
+    if (gait_controller_save_state(e.entities[0].controller, NULL, 0, &state_bytes, &e.err) !=
+        GAIT_RESULT_BUFFER_TOO_SMALL) {
+      fprintf(stderr, "c_embed: the state size query failed: %s\n", e.message);
+      goto shutdown;
+    }
+    printf("memory: asset %lu bytes, controller %lu bytes, saved state %lu bytes\n",
+           (unsigned long)asset_bytes, (unsigned long)controller_bytes, (unsigned long)state_bytes);
+  }
 
   frames = (int)(seconds / dt);
   for (frame = 1; frame <= frames; ++frame) {

@@ -33,6 +33,8 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   ASSERT_TRUE(index.ok()) << index.status().to_string();
   int collision_ticks = 0, ticks = 0, skate_10x = 0, scenarios = 0;
   float worst_support = 1e9f;  // smallest B0/Gait of the Supporting skate
+  float worst_contact = 1e9f;  // smallest B0/Gait of the contact skate
+  int pop_ticks = 0;
   for (const PathSpec& spec : standard_scenarios(20)) {
     SCOPED_TRACE(GetParam().name + " / " + spec.name);
     const FollowMeasures g = run(*index, spec, ControllerMode::kGait);
@@ -59,6 +61,13 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     EXPECT_LE(4.0f * g.foot_skate_phase_cm_s[sup], b0.foot_skate_phase_cm_s[sup]);
     worst_support = std::min(worst_support, b0.foot_skate_phase_cm_s[sup] /
                                                 std::max(g.foot_skate_phase_cm_s[sup], 1e-6f));
+    // Nothing moves once the controller reports standing (the stand after
+    // arrival is held 0.5 s): the CMU walks' free foot slid 38-49 mm before
+    // a Landing foot was held where it stood.
+    EXPECT_LE(g.standing_motion_mm, 1.0f);
+    worst_contact = std::min(worst_contact, b0.foot_skate_contact_cm_s /
+                                                std::max(g.foot_skate_contact_cm_s, 1e-6f));
+    pop_ticks += g.pop_ticks;
     EXPECT_LT(g.ik_failure_fraction, 0.02f);
     EXPECT_LT(g.ground_penetration_m, 0.01f);
     // No leg collision in any tick (keep_legs_apart covers the parameter
@@ -71,12 +80,16 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   // Known shortfall, recorded rather than hidden (docs/limitations.md): the
   // soft-weighted skate is not 10x below B0 (the swing foot's pass near the
   // ground, the same animation for every method, dominates it).
+  // So is the contact skate (at most 4.6x below B0 today, not 10x) and the
+  // pop ticks of the stops and strafes (docs/limitations.md).
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);
+  RecordProperty("pop_ticks", pop_ticks);
   std::printf(
       "%s: %d scenarios, skate 10x below B0 in %d, Supporting skate >= %.1fx below B0, "
-      "%d collision ticks of %d\n",
-      GetParam().name.c_str(), scenarios, skate_10x, worst_support, collision_ticks, ticks);
+      "contact skate B0/Gait >= %.2f, %d pop ticks, %d collision ticks of %d\n",
+      GetParam().name.c_str(), scenarios, skate_10x, worst_support, worst_contact, pop_ticks,
+      collision_ticks, ticks);
 }
 
 TEST_P(PathFollowing, IsDeterministic) {

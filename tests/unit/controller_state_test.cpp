@@ -303,9 +303,15 @@ TEST(ControllerState, BadBlobsAreRefusedAndChangeNothing) {
   std::vector<uint8_t> v = good;
   v[0] = 'X';
   refused(v, StatusCode::kCorrupt, "tag");
+  // A newer version, and the one before this layout (it had no held feet).
   v = good;
-  v[8] = 2;
-  refused(v, StatusCode::kUnsupported, "version 2");
+  v[8] = static_cast<uint8_t>(kControllerStateVersion + 1);
+  refused(v, StatusCode::kUnsupported,
+          ("version " + std::to_string(kControllerStateVersion + 1)).c_str());
+  v = good;
+  v[8] = static_cast<uint8_t>(kControllerStateVersion - 1);
+  refused(v, StatusCode::kUnsupported,
+          ("version " + std::to_string(kControllerStateVersion - 1)).c_str());
   v = good;
   v[100] ^= 1;
   refused(v, StatusCode::kCorrupt, "checksum");

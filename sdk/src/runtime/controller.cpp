@@ -102,6 +102,7 @@ void Controller::reset() {
   quality_ = 1.0f;
   state_ = LocomotionState::kStanding;
   for (bool& l : locked_) l = false;
+  for (bool& h : held_) h = false;
   since_query_ = 1e9f;
   has_stop_target_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
@@ -117,6 +118,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   // The world facing is path heading + theta(u) + facing offset.
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
+  for (bool& h : held_) h = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
   body_lag_ = Vec2(0.0f);
@@ -292,11 +294,13 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     target_.stride = params_.stride;
   }
   float du = h * params_.cadence * c.fps;
+  bool stands = false;
   if (state_ == LocomotionState::kStopping) {
     const float left = circular_span(u_, stand_at_, n);
     if (du >= left) {
       du = left;
       state_ = LocomotionState::kStanding;
+      stands = true;
     }
   }
   const PathState before = path_;
@@ -305,6 +309,15 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   u_ = fmod_frames(u_ + du, n);
   if (state_ == LocomotionState::kStanding) u_ = stand_at_;
   update_locks(before, u_before, du);
+  if (stands) {
+    // A foot still Landing stays on the lock it is landing on: standing
+    // puts the stride at rest, which would move its predicted lock.
+    for (int s = 0; s < kSideCount; ++s)
+      if (phases_[s].phase == FootPhase::kLanding && !held_[s]) {
+        locks_[s] = landing_lock(static_cast<Side>(s), phases_[s]);
+        held_[s] = true;
+      }
+  }
   after_step(h, before, u_before, du);
 }
 
@@ -317,8 +330,16 @@ unsigned Controller::update_phases() {
       locked_[s] = false;
     else if (!locked_[s])
       planting |= 1u << s;
+    if (ph.phase == FootPhase::kFlying) held_[s] = false;
   }
   return planting;
+}
+
+FootLock Controller::landing_lock(Side s, const PhaseState& ph) const {
+  PathState ahead = path_;
+  ahead.position += body_lag_;  // relative to the body (set_position())
+  advance_path(asset_->cycle(), params_, u_, u_ + ph.frames_to_support, &ahead);
+  return fk_lock_at(s, ahead, params_, u_ + ph.frames_to_support);
 }
 
 void Controller::plant(int s, FootLock lock) {
@@ -327,6 +348,7 @@ void Controller::plant(int s, FootLock lock) {
   lock.position += Vec3(push_[s].x, 0.0f, push_[s].z);
   locks_[s] = lock;
   locked_[s] = true;
+  held_[s] = false;
 }
 
 void Controller::update_locks() {
@@ -340,6 +362,10 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
   const float n = static_cast<float>(asset_->cycle().frame_count);
   for (int s = 0; s < kSideCount; ++s) {
     if (!(planting >> s & 1u)) continue;
+    if (held_[s]) {  // it plants where it was held
+      plant(s, locks_[s]);
+      continue;
+    }
     const Side side = static_cast<Side>(s);
     // The lock is the FK foot at the moment Supporting began, which this
     // step passed `a` frames after u_before: where the Landing goal was
@@ -427,12 +453,8 @@ void Controller::compute_pose() {
     } else {
       FootLock lock;
       if (in[s].phase.phase == FootPhase::kLanding) {
-        // Predict where the foot will plant: the FK foot at the start of
-        // Supporting, with the parameters held.
-        PathState ahead = path_;
-        ahead.position += body_lag_;  // relative to the body (set_position())
-        advance_path(c, params_, u_, u_ + in[s].phase.frames_to_support, &ahead);
-        lock = fk_lock_at(side, ahead, params_, u_ + in[s].phase.frames_to_support);
+        // Where the foot will plant (or was held when the character stood).
+        lock = held_[s] ? locks_[s] : landing_lock(side, in[s].phase);
       } else if (locked_[s]) {
         lock = locks_[s];
       } else {

@@ -267,9 +267,11 @@ void Controller::visit_state(Visitor& v) {
   v(quality_);
   v(state_);
   v(stand_at_, frame, "the stand frame");
-  // The feet: which are planted and where, their phases at phases_u_, and
-  // the push keep_legs_apart() gave them in the last pose.
+  // The feet: which are planted (or held at a stand) and where, their
+  // phases at phases_u_, and the push keep_legs_apart() gave them in the
+  // last pose.
   for (bool& l : locked_) v(l);
+  for (bool& h : held_) v(h);
   for (FootLock& l : locks_) v(l);
   for (PhaseState& p : phases_) v(p);
   v(phases_u_);

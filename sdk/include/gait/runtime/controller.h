@@ -149,7 +149,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 1;
+inline constexpr uint32_t kControllerStateVersion = 2;
 
 class Controller {
  public:
@@ -269,8 +269,11 @@ class Controller {
   void update_locks();
   // Phases and locks after a step from (before, u_before) by du frames: a
   // foot whose Supporting began within the step locks where its FK foot was
-  // then.
+  // then (a held foot where it was held).
   void update_locks(const PathState& before, float u_before, float du);
+  // Where a Landing foot will plant: the FK foot at the start of its
+  // Supporting with the parameters held, relative to the body.
+  FootLock landing_lock(Side s, const PhaseState& ph) const;
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
@@ -295,6 +298,11 @@ class Controller {
   LocomotionState state_ = LocomotionState::kStanding;
   float stand_at_ = 0.0f;
   bool locked_[kSideCount] = {false, false};
+  // A foot that was Landing when the character came to a stand: held at the
+  // lock it was landing on (locks_[s]), while standing and after, until it
+  // plants there or lifts; its predicted lock would move with the stride,
+  // which is at rest while standing.
+  bool held_[kSideCount] = {false, false};
   FootLock locks_[kSideCount];
   // The feet's phases at u = phases_u_, from update_locks(), for compute_pose().
   PhaseState phases_[kSideCount];
