@@ -65,6 +65,39 @@ TEST(KeepLegsApart, PushesTheSwingingFootOutOfThePlantedLeg) {
   EXPECT_LT(rep.goal[r].position.x, untouched.goal[r].position.x - 0.01f);
 }
 
+// A swinging foot passing the planted leg, from behind it to ahead of it,
+// as in a sharp turn: pushed along the hips' line only, so the push never
+// flips between backward and forward as the closest points pass each other
+// (along their normal, the foot went 22 cm forward in one tick).
+TEST(KeepLegsApart, APassingFootIsPushedSidewaysAllTheWay) {
+  const int r = static_cast<int>(Side::kRight);
+  float worst_forward = 0.0f, smallest_after = 1e9f;
+  int pushed = 0;
+  for (int k = 0; k <= 20; ++k) {
+    CrossedLegs legs(FootPhase::kFlying);
+    const float z = -0.2f + 0.02f * static_cast<float>(k);  // the swinging ankle, behind to ahead
+    legs.fk[r].lower.translation = {0.0f, 0.5f, 0.5f * z + 0.05f};
+    legs.fk[r].foot.translation = {0.08f, 0.12f, z};
+    legs.fk[r].tip = legs.fk[r].foot.translation + Vec3(0.0f, -0.05f, 0.15f);
+    legs.in[r].lock = {legs.fk[r].foot.translation, legs.fk[r].foot.rotation,
+                       legs.fk[r].foot.rotation};
+    legs.in[r].tip_local = legs.fk[r].tip - legs.fk[r].foot.translation;
+    LegRepair rep = legs.repaired();
+    const LegRepair before = rep;
+    const float after = legs.gap(&rep, 0.02f, 3);
+    const Vec3 moved = rep.goal[r].position - before.goal[r].position;
+    if (glm::length(moved) > 1e-4f) {
+      ++pushed;
+      smallest_after = std::min(smallest_after, after);
+    }
+    worst_forward = std::max(worst_forward, std::abs(moved.z));
+    EXPECT_LE(moved.x, 0.0f) << "z " << z << ": towards the swinging leg's own side (-X)";
+  }
+  EXPECT_GE(pushed, 5) << "the passing legs must touch somewhere";
+  EXPECT_LT(worst_forward, 1e-6f) << "the push has no forward or backward part";
+  EXPECT_GE(smallest_after, 0.0f);
+}
+
 // Knees that touch with the feet apart: the foot must move further than
 // the shortfall, since the knee moves only by its share of the hip-to-ankle
 // length. Measured: -3.8 cm before, +3.1 cm after one pass (pushing by the

@@ -278,16 +278,21 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
   // (or are one above the other): from the other hip to the swinging one.
   Vec3 apart = fk[swing].upper.translation - fk[1 - swing].upper.translation;
   apart.y = 0.0f;
+  // Sideways only, toward the swinging leg's own side: the normal between
+  // the closest points turns from behind to ahead as a swinging leg passes
+  // the planted one, and a push along it threw the foot 22 cm forward in one
+  // tick of a sharp turn. Pushed along the hips' line it never flips.
+  const float apart_len = glm::length(apart);
   for (int i = 0; i < iterations && g.separation < clearance; ++i) {
-    Vec3 n = g.on_swing - g.on_other;
-    n.y = 0.0f;
-    const float len = glm::length(n);
-    if (len > 1e-4f) {
-      n /= len;
+    Vec3 n;
+    if (apart_len > 1e-6f) {
+      n = apart / apart_len;
     } else {
-      const float a = glm::length(apart);
-      if (!(a > 1e-6f)) break;
-      n = apart / a;
+      n = g.on_swing - g.on_other;
+      n.y = 0.0f;
+      const float len = glm::length(n);
+      if (!(len > 1e-4f)) break;
+      n /= len;
     }
     // At most 10 cm a pass: legs deeper in each other than that are not a
     // transition to smooth over, and absurd radii from a hostile asset must
