@@ -718,7 +718,7 @@ typedef struct gait_foot_event {
   float position[3];   /* the contact point on the ground (world, y = 0):
                         * for a plant, where the foot will lock (the goal
                         * its LANDING settles to; the animated ankle in the
-                        * baseline modes); for a lift, the animated toe */
+                        * baseline modes); for a lift, the posed toe where it leaves */
   float speed;         /* m/s of the animated ankle over the world then */
   gait_foot_phase phase; /* LANDING for a plant, FLYING for a lift */
   float cycle_phase;   /* frames into the cycle, [0, frame_count) */

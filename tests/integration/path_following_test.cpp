@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "clip_cases.h"
 #include "gait/offline/path_eval.h"
@@ -34,6 +35,7 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   int collision_ticks = 0, ticks = 0, skate_10x = 0, scenarios = 0;
   float worst_support = 1e9f;  // smallest B0/Gait of the Supporting skate
   float worst_contact = 1e9f;  // smallest B0/Gait of the contact skate
+  std::vector<float> contact_ratios;  // B0/Gait of the contact skate, per scenario
   int pop_ticks = 0;
   for (const PathSpec& spec : standard_scenarios(20)) {
     SCOPED_TRACE(GetParam().name + " / " + spec.name);
@@ -67,7 +69,12 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     EXPECT_LE(g.standing_motion_mm, 1.0f);
     worst_contact = std::min(worst_contact, b0.foot_skate_contact_cm_s /
                                                 std::max(g.foot_skate_contact_cm_s, 1e-6f));
+    contact_ratios.push_back(b0.foot_skate_contact_cm_s / std::max(g.foot_skate_contact_cm_s, 1e-6f));
     pop_ticks += g.pop_ticks;
+    // No joint jumps: the repair of a lifting foot decays in the air and the
+    // clearance push goes sideways (the largest joint speed was 3.3-4.2x the
+    // source's on three clips before; 1.76-2.48x now; the target is 1.5x).
+    EXPECT_LE(g.joint_speed_peak_ratio, 3.0f);
     EXPECT_LT(g.ik_failure_fraction, 0.02f);
     EXPECT_LT(g.ground_penetration_m, 0.01f);
     // No leg collision in any tick (keep_legs_apart covers the parameter
@@ -80,8 +87,12 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   // Known shortfall, recorded rather than hidden (docs/limitations.md): the
   // soft-weighted skate is not 10x below B0 (the swing foot's pass near the
   // ground, the same animation for every method, dominates it).
-  // So is the contact skate (at most 4.6x below B0 today, not 10x) and the
-  // pop ticks of the stops and strafes (docs/limitations.md).
+  // The contact point, held through Landing, Supporting and Departing:
+  // median B0/Gait 3.8-7.5 on the four clips (1.8-3.1 when the toe was
+  // released within Departing). Known shortfall: not 10x, and the strafe's
+  // is not below B0 on CMU 16_15 (docs/limitations.md).
+  std::sort(contact_ratios.begin(), contact_ratios.end());
+  EXPECT_GE(contact_ratios[contact_ratios.size() / 2], 3.0f);
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);
   RecordProperty("pop_ticks", pop_ticks);

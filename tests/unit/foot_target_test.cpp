@@ -60,14 +60,39 @@ struct ToeOff {
     }
     return ph;
   }
+  bool hold_to_lift = false;  // the controller's rule; false: the bake's
   FootTarget goal(float t) const {
-    return foot_target(phase(t), fk(t), source_rotation(t), lock, tip_local);
+    return foot_target(phase(t), fk(t), source_rotation(t), lock, tip_local, hold_to_lift);
   }
   Vec3 goal_toe(float t) const {
     const FootTarget g = goal(t);
     return g.position + g.rotation * tip_local;
   }
 };
+
+// The controller's rule (hold_to_lift): the toe stays where it was planted
+// to the end of Departing, lifted by the animation but never released
+// within the phase; the foot turns into the animation's orientation. The
+// bake's rule releases it into FK by the end.
+TEST(FootTargetDeparting, HeldToLiftTheToeStaysWhereItWasPlanted) {
+  ToeOff held;
+  held.hold_to_lift = true;
+  ToeOff released;
+  float worst_slide = 0.0f;
+  for (float t = 0.0f; t < 1.0f; t += 0.01f) {
+    SCOPED_TRACE(t);
+    worst_slide = std::max(worst_slide, glm::length(horizontal(held.goal_toe(t) - held.locked_toe())));
+    // Its height is the animation's (eased in over the first quarter).
+    if (t >= 0.25f) EXPECT_NEAR(held.goal_toe(t).y, held.fk_toe(t).y, 1e-5f);
+  }
+  EXPECT_LT(worst_slide, 1e-5f);
+  const float end = 0.999f;
+  EXPECT_LT(rotation_angle(held.goal(end).rotation, held.fk(end).rotation), 1e-2f);
+  // Released, the goal is the animation's by the end of Departing, some
+  // 8 cm from the planted toe here.
+  EXPECT_LT(glm::length(released.goal_toe(end) - released.fk_toe(end)), 1e-3f);
+  EXPECT_GT(glm::length(horizontal(released.goal_toe(end) - released.locked_toe())), 0.07f);
+}
 
 TEST(FootTargetDeparting, HoldsTheToeWhileTheAnimationKeepsItDown) {
   ToeOff f;

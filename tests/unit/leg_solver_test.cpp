@@ -98,6 +98,50 @@ TEST(KeepLegsApart, APassingFootIsPushedSidewaysAllTheWay) {
   EXPECT_GE(smallest_after, 0.0f);
 }
 
+// A toe held to its lift gives way as the leg runs out of reach: the goal
+// slides toward the animated foot until the leg reaches it, instead of
+// leaving the leg short (an IK miss); the same for the offset a lifted foot
+// carries into the air. Without hold_to_lift nothing slides.
+TEST(RepairLegs, AHeldToeAndACarriedOffsetGiveWayToTheLegsReach) {
+  for (FootPhase phase : {FootPhase::kDeparting, FootPhase::kFlying}) {
+    SCOPED_TRACE(static_cast<int>(phase));
+    CrossedLegs legs(phase);
+    const int r = static_cast<int>(Side::kRight);
+    legs.in[r].phase.progress = 0.9f;
+    // The right leg bent as its animation has it (its foot 0.6 m below the
+    // hip, the leg 0.72 m long), clear of the left leg.
+    legs.fk[r].lower.translation = {-0.12f, 0.6f, 0.2f};
+    legs.fk[r].foot.translation = {-0.15f, 0.3f, 0.0f};
+    legs.fk[r].tip = legs.fk[r].foot.translation + Vec3(0.0f, -0.05f, 0.15f);
+    legs.in[r].tip_local = legs.fk[r].tip - legs.fk[r].foot.translation;
+    // Held (or carried) 60 cm behind: out of reach (0.85 m from the hip);
+    // the leg reaches it again about 36 cm behind.
+    const Vec3 far = legs.fk[r].foot.translation + Vec3(0.0f, 0.0f, -0.6f);
+    if (phase == FootPhase::kDeparting) {
+      legs.in[r].lock = {far, legs.fk[r].foot.rotation, legs.fk[r].foot.rotation};
+    } else {
+      legs.in[r].air_offset = far - legs.fk[r].foot.translation;
+    }
+    legs.in[r].hold_to_lift = true;
+    LegRepair rep = legs.repaired();
+    EXPECT_LT(rep.leg[r].residual, 1e-3f) << "the leg reaches its (slid) goal";
+    EXPECT_GT(rep.goal[r].position.z, far.z + 0.05f) << "the goal slid toward the animation";
+    EXPECT_LT(rep.goal[r].position.z, legs.fk[r].foot.translation.z - 0.05f)
+        << "but only as far as the reach needs";
+  }
+  // The bake's rule (no hold): a Departing goal out of reach stays, and the
+  // leg falls short of it.
+  CrossedLegs legs(FootPhase::kDeparting);
+  const int r = static_cast<int>(Side::kRight);
+  legs.in[r].phase.progress = 0.1f;
+  legs.fk[r].lower.translation = {-0.12f, 0.6f, 0.2f};
+  legs.fk[r].foot.translation = {-0.15f, 0.3f, 0.0f};
+  legs.in[r].lock = {legs.fk[r].foot.translation + Vec3(0.0f, 0.0f, -0.6f),
+                     legs.fk[r].foot.rotation, legs.fk[r].foot.rotation};
+  LegRepair rep = legs.repaired();
+  EXPECT_GT(rep.leg[r].residual, 0.05f);
+}
+
 // Knees that touch with the feet apart: the foot must move further than
 // the shortfall, since the knee moves only by its share of the hip-to-ankle
 // length. Measured: -3.8 cm before, +3.1 cm after one pass (pushing by the

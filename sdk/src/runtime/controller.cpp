@@ -103,6 +103,7 @@ void Controller::reset() {
   state_ = LocomotionState::kStanding;
   for (bool& l : locked_) l = false;
   for (bool& h : held_) h = false;
+  clear_repair();
   since_query_ = 1e9f;
   has_stop_target_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
@@ -119,6 +120,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
   for (bool& h : held_) h = false;
+  clear_repair();
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
   body_lag_ = Vec2(0.0f);
@@ -335,6 +337,10 @@ unsigned Controller::update_phases() {
   return planting;
 }
 
+void Controller::clear_repair() {
+  for (int s = 0; s < kSideCount; ++s) repair_offset_[s] = air_offset_[s] = Vec3(0.0f);
+}
+
 FootLock Controller::landing_lock(Side s, const PhaseState& ph) const {
   PathState ahead = path_;
   ahead.position += body_lag_;  // relative to the body (set_position())
@@ -437,10 +443,12 @@ void Controller::compute_pose() {
 
   LegPose fk[kSideCount];
   FootGoalInput in[kSideCount];
+  Vec3 fk_foot[kSideCount];  // the animated ankles, root space, before any pelvis drop
   for (int s = 0; s < kSideCount; ++s) {
     const Side side = static_cast<Side>(s);
     const LegJoints& l = c.legs.legs[s];
     const LegGeometry& g = asset_->leg(side);
+    fk_foot[s] = model_[l.foot].translation;
     fk[s].upper = model_[l.upper];
     fk[s].lower = model_[l.lower];
     fk[s].foot = model_[l.foot];
@@ -450,7 +458,16 @@ void Controller::compute_pose() {
       // A Flying foot's goal is its FK pose (foot_target() reads no lock):
       // the FK foot stands in, nothing is sampled.
       in[s].lock = {model_[l.foot].translation, model_[l.foot].rotation, model_[l.foot].rotation};
+      // What the repair held when the foot lifted, decaying in the air.
+      if (feet_[s].phase != FootPhase::kFlying) air_offset_[s] = repair_offset_[s];
+      const float x = std::clamp(in[s].phase.progress / kAirDecay, 0.0f, 1.0f);
+      const float w = 1.0f - x * x * (3.0f - 2.0f * x);
+      if (w > 0.0f)
+        in[s].air_offset = inv_root.rotation * (w * air_offset_[s]);
+      else
+        air_offset_[s] = Vec3(0.0f);
     } else {
+      in[s].hold_to_lift = true;
       FootLock lock;
       if (in[s].phase.phase == FootPhase::kLanding) {
         // Where the foot will plant (or was held when the character stood).
@@ -484,6 +501,7 @@ void Controller::compute_pose() {
     // No leg clearance without the repair: a foot that plants meanwhile
     // plants where its animation is.
     for (Vec3& p : push_) p = Vec3(0.0f);
+    clear_repair();
     return;
   }
   const QualitySettings& set = asset_->settings();
@@ -500,13 +518,13 @@ void Controller::compute_pose() {
       rep.leg[s].foot_rotation = model_[l.foot].rotation;
     }
   }
+  float radii[kSideCount][3];
+  for (int s = 0; s < kSideCount; ++s) asset_->leg(static_cast<Side>(s)).radii(radii[s]);
   // keep_legs_apart() moves only the leg leg_to_move() names; with both
   // feet alike (double support) it only measures, and when no pair of
   // capsules is closer than the clearance it changes nothing either: skip it
   // then (legs_clear() gives the same answer).
   const int swing = leg_to_move(in);
-  float radii[kSideCount][3];
-  for (int s = 0; s < kSideCount; ++s) asset_->leg(static_cast<Side>(s)).radii(radii[s]);
   if (swing < 0 || legs_clear(fk, rep, radii, swing, settings_.leg_clearance)) {
     for (Vec3& p : push_) p = Vec3(0.0f);
   } else {
@@ -518,6 +536,32 @@ void Controller::compute_pose() {
     // A Landing foot plants where it was pushed to (update_locks()).
     for (int s = 0; s < kSideCount; ++s)
       push_[s] = root_.rotation * (rep.goal[s].position - before[s].position);
+  }
+  // A toe held through Departing gives way where it would bring the legs
+  // into each other (a sharp turn swings the body over it): its goal slides
+  // toward the animated foot just far enough (12 halvings) to clear them,
+  // or all the way when even that does not.
+  for (int s = 0; s < kSideCount; ++s) {
+    if (!in[s].hold_to_lift || in[s].phase.phase != FootPhase::kDeparting) continue;
+    if (legs_clear(fk, rep, radii, s, 0.0f)) continue;
+    // (fk[] is lowered by the pelvis drop; the goals are not.)
+    const Vec3 from = rep.goal[s].position,
+               animated = fk[s].foot.translation + Vec3(0.0f, rep.pelvis_drop, 0.0f);
+    LegRepair trial = rep;
+    auto clear_at = [&](float t) {
+      FootTarget goal = rep.goal[s];
+      goal.position = from + (animated - from) * t;
+      if (!solve_leg(fk[s], goal, set.soft_ik_start, Vec3(0.0f, 0.0f, 1.0f), &trial.leg[s]).ok())
+        return false;
+      trial.goal[s] = goal;
+      return legs_clear(fk, trial, radii, s, 0.0f);
+    };
+    float lo = 0.0f, hi = 1.0f;
+    for (int i = 0; i < 12; ++i) {
+      const float mid = 0.5f * (lo + hi);
+      (clear_at(mid) ? hi : lo) = mid;
+    }
+    if (clear_at(hi)) rep = trial;
   }
   // Lower the body by the pelvis drop and write the solved legs.
   LegWriteJob write;
@@ -537,6 +581,11 @@ void Controller::compute_pose() {
     fs.lock_position = locks_[s].position;
     fs.ankle_position = transform_point(root_, model_[l.foot].translation);
     fs.ik_residual = rep.leg[s].residual;
+    // The repair this foot has now, carried into the air when it lifts:
+    // horizontal (its height and orientation are the animation's by then,
+    // and an offset down would take the swing into the ground).
+    repair_offset_[s] = root_.rotation * (rep.goal[s].position - fk_foot[s]);
+    repair_offset_[s].y = 0.0f;
   }
 }
 

@@ -217,10 +217,12 @@ void Controller::after_step(float h, const PathState& before, float u_before, fl
     advance_path(c, params_, u_before, u_before + frac * du, &p);
     p.position += body_lag_;
     if (!down) {
+      // The posed toe as the tick began: held where it was planted through
+      // Departing, it leaves the ground there (the repair it carries then
+      // decays in the air).
       const LegGeometry& g = asset_->leg(side);
       const int toe = g.tip != kNoJoint ? g.tip : c.legs.leg(side).foot;
-      e.position = on_ground(transform_point(::gait::root_transform(c, params_, p, u),
-                                             fk_model_at(toe, u).translation));
+      e.position = on_ground(transform_point(root_, model_[toe].translation));
     } else if (settings_.mode == ControllerMode::kGait) {
       // The goal the Landing foot settles to (compute_pose()).
       const float ahead = circular_span(u, static_cast<float>(t.support_start), n);

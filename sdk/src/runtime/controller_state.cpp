@@ -276,6 +276,10 @@ void Controller::visit_state(Visitor& v) {
   for (PhaseState& p : phases_) v(p);
   v(phases_u_);
   for (Vec3& p : push_) v(p);
+  // The repair of each foot in the last pose, and what a lifted foot
+  // carries into the air.
+  for (Vec3& o : repair_offset_) v(o);
+  for (Vec3& o : air_offset_) v(o);
   // The last query and the stop.
   v(last_query_);
   v(last_speed_);

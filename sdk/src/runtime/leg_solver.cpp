@@ -49,7 +49,7 @@ float smoothstep(float x) {
 // slope at both ends: the goal is continuous in position and velocity with
 // Supporting (p = 0) and with Flying (p = 1, where it is exactly FK).
 FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk_source_rotation,
-                            const FootLock& lock, const Vec3& tip_local) {
+                            const FootLock& lock, const Vec3& tip_local, bool hold_to_lift) {
   // The foot's own rotation since the lock (the heel rise), replayed on the
   // locked foot, eased in from the Supporting pose.
   const float ease = smoothstep(progress / kDepartEase);
@@ -64,7 +64,9 @@ FootTarget departing_target(float progress, const FootTarget& fk, const Quat& fk
   const float lifted =
       ease * smoothstep((fk_toe.y - locked_toe.y - kToeLiftStart) / kToeLiftSpan);
   const float forced = smoothstep((progress - kDepartForceFrom) / (1.0f - kDepartForceFrom));
-  const float release = 1.0f - (1.0f - lifted) * (1.0f - forced);
+  // Held to the end: the toe rises where it was planted, and what is left
+  // is the caller's to release in the air.
+  const float release = hold_to_lift ? 0.0f : 1.0f - (1.0f - lifted) * (1.0f - forced);
   const Vec3 toe = held_toe + (fk_toe - held_toe) * release;
   return {toe - rot * tip_local, rot};
 }
@@ -106,7 +108,7 @@ PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
 
 FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
                        const Quat& fk_source_rotation, const FootLock& lock,
-                       const Vec3& tip_local) {
+                       const Vec3& tip_local, bool hold_to_lift) {
   switch (ph.phase) {
     case FootPhase::kFlying:
       return fk;
@@ -118,7 +120,7 @@ FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
               nlerp(fk.rotation, lock.rotation, w)};
     }
     case FootPhase::kDeparting:
-      return departing_target(ph.progress, fk, fk_source_rotation, lock, tip_local);
+      return departing_target(ph.progress, fk, fk_source_rotation, lock, tip_local, hold_to_lift);
   }
   return fk;
 }
@@ -206,9 +208,12 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                    float soft_start, float max_drop, const Vec3& forward, LegRepair* out) {
   // Goals come from the animation as it stands on the ground: a drop of the
   // pelvis lowers the body, not where the feet should be.
-  for (int s = 0; s < kSideCount; ++s)
+  for (int s = 0; s < kSideCount; ++s) {
     out->goal[s] = foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
-                               in[s].fk_source_rotation, in[s].lock, in[s].tip_local);
+                               in[s].fk_source_rotation, in[s].lock, in[s].tip_local,
+                               in[s].hold_to_lift);
+    if (in[s].phase.phase == FootPhase::kFlying) out->goal[s].position += in[s].air_offset;
+  }
   float drop = 0.0f;
   if (max_drop > 0.0f) {
     for (int s = 0; s < kSideCount; ++s)
@@ -223,6 +228,31 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
     }
   }
   out->pelvis_drop = drop;
+  // A toe held to its lift (hold_to_lift), and the offset a lifted foot
+  // carries, give way as the leg runs out of reach: the goal slides toward
+  // the animated foot just enough to be reached, rather than leave the leg
+  // short of it.
+  for (int s = 0; s < kSideCount; ++s) {
+    const bool held = in[s].hold_to_lift && in[s].phase.phase == FootPhase::kDeparting;
+    const bool carried = in[s].phase.phase == FootPhase::kFlying && in[s].air_offset != Vec3(0.0f);
+    if (!held && !carried) continue;
+    const Vec3 hip = fk[s].upper.translation;
+    const float reach = soft_reach(fk[s], soft_start);
+    // The animated foot where it stands (fk[] is lowered by the drop; the
+    // goals are not).
+    const Vec3 from = out->goal[s].position,
+               animated = fk[s].foot.translation + Vec3(0.0f, drop, 0.0f);
+    auto outside = [&](float t) { return glm::length(from + (animated - from) * t - hip) > reach; };
+    if (!outside(0.0f)) continue;
+    float lo = 0.0f, hi = 1.0f;
+    if (!outside(hi)) {
+      for (int i = 0; i < 12; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (outside(mid) ? lo : hi) = mid;
+      }
+    }
+    out->goal[s].position = from + (animated - from) * hi;
+  }
   for (int s = 0; s < kSideCount; ++s)
     GAIT_RETURN_IF_ERROR(solve_leg(fk[s], out->goal[s], soft_start, forward, &out->leg[s]));
   return Status::Ok();

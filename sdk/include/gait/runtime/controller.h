@@ -125,8 +125,8 @@ struct FootEvent {
   // foot will lock, the goal its Landing settles to (the FK ankle at the
   // start of Supporting with the parameters of the moment, as
   // FootState::lock_position when it locks; the same without leg repair);
-  // in the baseline modes, the animated ankle's. A lift's: the toe's (the
-  // animated toe: the foot is back on its animation as the swing starts).
+  // in the baseline modes, the animated ankle's. A lift's: the toe's, where
+  // the posed toe leaves the ground (held where it was planted until then).
   Vec3 position{0.0f};
   // Speed of the animated ankle over the world at that instant (m/s).
   float speed = 0.0f;
@@ -308,6 +308,15 @@ class Controller {
   PhaseState phases_[kSideCount];
   float phases_u_ = -1.0f;
   Vec3 push_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};  // keep_legs_apart's, world (last pose)
+  // The repair of each foot in the last pose: its goal against its FK foot,
+  // horizontal, world. When a foot lifts, what it has becomes its air
+  // offset, which decays to nothing over the first kAirDecay of Flying (a
+  // smoothstep): the repair is never dropped in one tick. (Its height and
+  // orientation are the animation's by the end of Departing.)
+  static constexpr float kAirDecay = 0.5f;
+  Vec3 repair_offset_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};
+  Vec3 air_offset_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};
+  void clear_repair();  // reset(), teleport(), no repair: nothing to carry
   Outcome last_query_{};  // turn rate and facing offset of the last query
   float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};

@@ -57,11 +57,15 @@ struct FootLock {
 // animation's heel rise, and releases it into FK as the animation lifts the
 // toe (from 1 cm above the locked toe's height to 4 cm), in any case over
 // the last 30 % of Departing; the goal is exactly FK when Flying starts.
+// With hold_to_lift (the controller's rule) the toe is not released within
+// Departing at all: it rises where it was planted, the foot turning into
+// the animation's orientation, and the caller carries what is left into
+// the air (FootGoalInput::air_offset).
 // Blends use smoothstep, so the goal is continuous in position and velocity
 // at every phase boundary (for an FK foot that is itself smooth).
 FootTarget foot_target(const PhaseState& phase, const FootTarget& fk,
                        const Quat& fk_source_rotation, const FootLock& lock,
-                       const Vec3& tip_local);
+                       const Vec3& tip_local, bool hold_to_lift = false);
 
 // How far (m) the hip must come down (along -Y) so that `goal` lies within
 // `reach` of it; 0 when it already does. When no drop can bring it in reach
@@ -97,6 +101,14 @@ struct FootGoalInput {
   FootLock lock;               // the planted (or, Landing, predicted) foot
   Quat fk_source_rotation;     // the foot's root-space rotation in the cycle now
   Vec3 tip_local{0.0f};        // toe in the foot's frame
+  // Departing: the toe is held until the animation lifts it, and whatever
+  // is left at the end of the phase is the caller's to release in the air
+  // (air_offset); false (the bake's): the release is forced over the end of
+  // Departing, so a lifting foot is back on its animation.
+  bool hold_to_lift = false;
+  // A Flying foot's goal is its FK pose moved by this offset (in the pose's
+  // space): what is left of the repair it had on the ground.
+  Vec3 air_offset{0.0f};
 };
 
 struct LegRepair {
