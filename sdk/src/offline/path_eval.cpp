@@ -7,12 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gait/runtime/capsule.h"
 #include "gait/offline/motion_meter.h"
+#include "gait/runtime/capsule.h"
 
 namespace gait {
 namespace {
-
 
 float path_length(std::span<const Vec2> pts) {
   float l = 0.0f;
