@@ -46,7 +46,7 @@ class JobSystem {
 class ThreadPool final : public JobSystem {
  public:
   // threads: 1..64 (1: run() does every job on the calling thread).
-  // kOutOfMemory when the system refuses a thread.
+  // kUnsupported when the system refuses a thread (none is left running).
   static Result<std::unique_ptr<ThreadPool>> create(int threads);
   ~ThreadPool() override;
   ThreadPool(const ThreadPool&) = delete;
