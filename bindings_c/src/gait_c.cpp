@@ -1105,52 +1105,6 @@ GAIT_API gait_result gait_controller_teleport(gait_controller* controller, gait_
 
 // ==== path follower ===========================================================
 
-GAIT_API gait_result gait_thread_pool_create(const gait_thread_pool_desc* desc,
-                                             gait_thread_pool** out, gait_error* err) {
-  Call call("gait_thread_pool_create", err);
-  return guarded(call, [&]() -> gait_result {
-    GAIT_C_TRY(require(call, desc, "desc"));
-    GAIT_C_TRY(require(call, out, "out"));
-    GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_thread_pool_desc),
-                                 "gait_thread_pool_desc"));
-    GAIT_C_TRY(check_allocator(call, desc->allocator, "gait_thread_pool_desc.allocator"));
-    call.logger = &desc->logger;
-    if (desc->threads < 1 || desc->threads > 64)
-      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
-                       "gait_thread_pool_desc.threads must be 1..64, got " +
-                           std::to_string(desc->threads));
-    Result<std::unique_ptr<gait::ThreadPool>> pool = gait::ThreadPool::create(desc->threads);
-    if (!pool.ok()) return call.fail(pool.status());
-    gait_thread_pool* p = make_with<gait_thread_pool>(desc->allocator);
-    if (!p) return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
-    p->allocator = desc->allocator;
-    p->logger = desc->logger;
-    p->pool = std::move(pool).value();
-    *out = p;
-    return call.ok();
-  });
-}
-
-GAIT_API gait_result gait_thread_pool_destroy(gait_thread_pool* pool) {
-  if (pool) destroy_with(pool);
-  return GAIT_RESULT_OK;
-}
-
-GAIT_API gait_result gait_thread_pool_get_job_system(gait_thread_pool* pool,
-                                                     gait_job_system* out, gait_error* err) {
-  Call call("gait_thread_pool_get_job_system", err);
-  return guarded(call, [&]() -> gait_result {
-    GAIT_C_TRY(require(call, pool, "pool"));
-    call.logger = &pool->logger;
-    GAIT_C_TRY(require(call, out, "out"));
-    out->run = [](int32_t job_count, gait_job_func job, void* job_data, void* user_data) {
-      static_cast<gait::ThreadPool*>(user_data)->run(job_count, job, job_data);
-    };
-    out->user_data = pool->pool.get();
-    return call.ok();
-  });
-}
-
 GAIT_API gait_result gait_path_follower_create(const gait_path_follower_desc* desc,
                                                gait_path_follower** out, gait_error* err) {
   Call call("gait_path_follower_create", err);
@@ -1576,6 +1530,52 @@ GAIT_API gait_result gait_controller_tick_batch_parallel(gait_controller* const*
       for (std::thread& t : pool) t.join();
     }
     return first;
+  });
+}
+
+GAIT_API gait_result gait_thread_pool_create(const gait_thread_pool_desc* desc,
+                                             gait_thread_pool** out, gait_error* err) {
+  Call call("gait_thread_pool_create", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, desc, "desc"));
+    GAIT_C_TRY(require(call, out, "out"));
+    GAIT_C_TRY(check_struct_size(call, desc->struct_size, sizeof(gait_thread_pool_desc),
+                                 "gait_thread_pool_desc"));
+    GAIT_C_TRY(check_allocator(call, desc->allocator, "gait_thread_pool_desc.allocator"));
+    call.logger = &desc->logger;
+    if (desc->threads < 1 || desc->threads > 64)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "gait_thread_pool_desc.threads must be 1..64, got " +
+                           std::to_string(desc->threads));
+    Result<std::unique_ptr<gait::ThreadPool>> pool = gait::ThreadPool::create(desc->threads);
+    if (!pool.ok()) return call.fail(pool.status());
+    gait_thread_pool* p = make_with<gait_thread_pool>(desc->allocator);
+    if (!p) return call.fail(GAIT_RESULT_OUT_OF_MEMORY, "the allocator returned NULL");
+    p->allocator = desc->allocator;
+    p->logger = desc->logger;
+    p->pool = std::move(pool).value();
+    *out = p;
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_thread_pool_destroy(gait_thread_pool* pool) {
+  if (pool) destroy_with(pool);
+  return GAIT_RESULT_OK;
+}
+
+GAIT_API gait_result gait_thread_pool_get_job_system(gait_thread_pool* pool,
+                                                     gait_job_system* out, gait_error* err) {
+  Call call("gait_thread_pool_get_job_system", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, pool, "pool"));
+    call.logger = &pool->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    out->run = [](int32_t job_count, gait_job_func job, void* job_data, void* user_data) {
+      static_cast<gait::ThreadPool*>(user_data)->run(job_count, job, job_data);
+    };
+    out->user_data = pool->pool.get();
+    return call.ok();
   });
 }
 

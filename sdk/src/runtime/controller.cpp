@@ -341,11 +341,15 @@ void Controller::clear_repair() {
   for (int s = 0; s < kSideCount; ++s) repair_offset_[s] = air_offset_[s] = Vec3(0.0f);
 }
 
+FootLock Controller::landing_lock(Side s, PathState body, float u, float ahead) const {
+  advance_path(asset_->cycle(), params_, u, u + ahead, &body);
+  return fk_lock_at(s, body, params_, u + ahead);
+}
+
 FootLock Controller::landing_lock(Side s, const PhaseState& ph) const {
-  PathState ahead = path_;
-  ahead.position += body_lag_;  // relative to the body (set_position())
-  advance_path(asset_->cycle(), params_, u_, u_ + ph.frames_to_support, &ahead);
-  return fk_lock_at(s, ahead, params_, u_ + ph.frames_to_support);
+  PathState body = path_;
+  body.position += body_lag_;  // relative to the body (set_position())
+  return landing_lock(s, body, u_, ph.frames_to_support);
 }
 
 void Controller::plant(int s, FootLock lock) {

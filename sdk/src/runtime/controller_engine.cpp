@@ -226,9 +226,7 @@ void Controller::after_step(float h, const PathState& before, float u_before, fl
     } else if (settings_.mode == ControllerMode::kGait) {
       // The goal the Landing foot settles to (compute_pose()).
       const float ahead = circular_span(u, static_cast<float>(t.support_start), n);
-      PathState lock_path = p;
-      advance_path(c, params_, u, u + ahead, &lock_path);
-      e.position = on_ground(fk_lock_at(side, lock_path, params_, u + ahead).position);
+      e.position = on_ground(landing_lock(side, p, u, ahead).position);
     } else {
       e.position = on_ground(fk_lock_at(side, p, params_, u).position);
     }

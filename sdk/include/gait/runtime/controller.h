@@ -272,7 +272,11 @@ class Controller {
   // then (a held foot where it was held).
   void update_locks(const PathState& before, float u_before, float du);
   // Where a Landing foot will plant: the FK foot at the start of its
-  // Supporting with the parameters held, relative to the body.
+  // Supporting, `ahead` frames after u, with the parameters held, from the
+  // body's path `body` at u; the second form at u_ (the body's path is path_
+  // plus body_lag_). compute_pose() steers the foot there and the plant
+  // event reports it.
+  FootLock landing_lock(Side s, PathState body, float u, float ahead) const;
   FootLock landing_lock(Side s, const PhaseState& ph) const;
   void compute_pose();
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
