@@ -94,9 +94,13 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
   const Vec2 end = points_.back();
   const float to_end = glm::length(end - position);
   cmd.remaining = std::max(total - best_s, to_end * (segment_ == last_seg ? 1.0f : 0.0f));
-  if (segment_ == last_seg && (to_end < settings_.arrive_radius ||
-                               (to_end < stopping_distance + settings_.arrive_radius &&
-                                total - best_s < stopping_distance + settings_.arrive_radius))) {
+  // Arrived: on the last segment within arrive_radius of the end, or, on
+  // any segment, within the stopping distance of the end both in a straight
+  // line and along the path (a path that passes near its own end is not cut
+  // short; a dense path's last segment may be shorter than the last step).
+  const float stop_reach = stopping_distance + settings_.arrive_radius;
+  if ((segment_ == last_seg && to_end < settings_.arrive_radius) ||
+      (to_end < stop_reach && total - best_s < stop_reach)) {
     arrived_ = true;
     cmd.arrived = true;
     if (settings_.facing) cmd.heading = *settings_.facing;
