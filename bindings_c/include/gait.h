@@ -56,12 +56,12 @@
 /* ---- version ------------------------------------------------------------ */
 
 #define GAIT_VERSION_MAJOR 0
-#define GAIT_VERSION_MINOR 2
+#define GAIT_VERSION_MINOR 3
 #define GAIT_VERSION_PATCH 0
 #define GAIT_MAKE_VERSION(major, minor, patch) \
   ((((uint32_t)(major)) << 16) | (((uint32_t)(minor)) << 8) | ((uint32_t)(patch)))
 #define GAIT_VERSION GAIT_MAKE_VERSION(GAIT_VERSION_MAJOR, GAIT_VERSION_MINOR, GAIT_VERSION_PATCH)
-#define GAIT_VERSION_STRING "0.2.0"
+#define GAIT_VERSION_STRING "0.3.0"
 
 /* ---- export macro ------------------------------------------------------- */
 
@@ -539,8 +539,8 @@ typedef struct gait_controller_desc {
   const gait_asset* asset;  /* required; the controller keeps it alive */
   gait_controller_mode mode;
   float max_speed;          /* cap on the desired speed (m/s); 0 = none */
-  float turn_gain;          /* desired turn rate = gain * heading error (1/s); 2.5 */
-  float max_turn_rate;      /* rad/s; 2.5 */
+  float turn_gain;          /* desired turn rate = gain * heading error (1/s; half within 10 degrees); 5 */
+  float max_turn_rate;      /* rad/s; 3.2 */
   float smoothing_time;     /* s the parameters take to approach their target; 0.12 */
   float stand_speed;        /* below this desired speed (m/s) it stops; 0.05 */
   float max_substep;        /* longer ticks are split (s, 0.001..1); 1/60 */
@@ -690,6 +690,55 @@ typedef struct gait_root_delta {
   gait_vec2 translation;
   float yaw;
 } gait_root_delta;
+
+/* Which way a change of direction of more than 90 degrees turns (smaller
+ * ones always take the shorter way). SHORTER: a reversal (over 150 degrees)
+ * that is already turning hard keeps its side; one from walking straight
+ * turns left in the half cycle that starts as the left foot lands, right in
+ * the other. */
+typedef enum gait_turn_side {
+  GAIT_TURN_SIDE_SHORTER = 0,
+  GAIT_TURN_SIDE_LEFT = 1,  /* about +Y */
+  GAIT_TURN_SIDE_RIGHT = 2,
+  GAIT_TURN_SIDE_FORCE_32 = 0x7fffffff
+} gait_turn_side;
+
+/* Kept until changed (gait_controller_reset keeps it too) and saved with
+ * the state. Errors: INVALID_ARGUMENT (NULL, not a gait_turn_side: nothing
+ * changes). Added in 0.3. */
+GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller,
+                                                   gait_turn_side side, gait_error* err);
+
+/* What the last tick gave against what it was asked, so that a game can
+ * react. Asked: the speed |velocity| (m/s), the turn rate the heading error
+ * asks (turn_gain x error, halved within 10 degrees, before max_turn_rate, rad/s, + left; 0 when not
+ * walking), the heading (rad). Given: the ground speed and path turn rate of
+ * the parameters in use, and the body's facing averaged over the cycle.
+ * A clamped flag is 1 when what the controller is heading for falls short
+ * of the asked value for good, not because it is still on its way: the
+ * speed is capped (max_speed), slower than the slowest walk the asset gives
+ * (the character stands) or outside the valid region (tolerance 0.02 m/s +
+ * 2 %); the turn rate is over max_turn_rate or outside the valid region
+ * (0.05 rad/s); the facing is outside the valid region or asked of a
+ * standing character (2 degrees). All zero before the first tick, after
+ * reset and load_state, and when a far character only gathered the tick's
+ * dt (gait_lod.tick_interval). Added in 0.3. */
+typedef struct gait_steering_report {
+  uint32_t struct_size; /* in: 0 or sizeof(gait_steering_report) */
+  float asked_speed;
+  float asked_turn_rate;
+  float asked_heading;
+  float given_speed;
+  float given_turn_rate;
+  float given_heading;
+  int32_t speed_clamped;
+  int32_t turn_rate_clamped;
+  int32_t heading_clamped;
+} gait_steering_report;
+
+/* Errors: INVALID_ARGUMENT (NULL, bad out->struct_size). Added in 0.3. */
+GAIT_API gait_result gait_controller_get_steering(const gait_controller* controller,
+                                                  gait_steering_report* out, gait_error* err);
 
 /* Errors: INVALID_ARGUMENT (NULL). */
 GAIT_API gait_result gait_controller_get_root_delta(const gait_controller* controller,

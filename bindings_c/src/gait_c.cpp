@@ -1265,6 +1265,49 @@ GAIT_API gait_result gait_controller_get_root_delta(const gait_controller* contr
   });
 }
 
+GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller,
+                                                   gait_turn_side side, gait_error* err) {
+  Call call("gait_controller_set_turn_side", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    const int32_t v = static_cast<int32_t>(side);
+    if (v != GAIT_TURN_SIDE_SHORTER && v != GAIT_TURN_SIDE_LEFT && v != GAIT_TURN_SIDE_RIGHT)
+      return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
+                       "side is not a gait_turn_side (0 shorter, 1 left, 2 right): " +
+                           std::to_string(v));
+    controller->controller->set_turn_side(static_cast<gait::TurnSide>(v));
+    return call.ok();
+  });
+}
+
+GAIT_API gait_result gait_controller_get_steering(const gait_controller* controller,
+                                                  gait_steering_report* out, gait_error* err) {
+  Call call("gait_controller_get_steering", err);
+  return guarded(call, [&]() -> gait_result {
+    GAIT_C_TRY(require(call, controller, "controller"));
+    call.logger = &controller->logger;
+    GAIT_C_TRY(require(call, out, "out"));
+    GAIT_C_TRY(check_struct_size(call, out->struct_size, sizeof(gait_steering_report),
+                                 "gait_steering_report"));
+    const gait::SteeringReport& r = controller->last_tick.steering;
+    gait_steering_report o;
+    std::memset(&o, 0, sizeof o);
+    o.struct_size = sizeof(gait_steering_report);
+    o.asked_speed = r.asked_speed;
+    o.asked_turn_rate = r.asked_turn_rate;
+    o.asked_heading = r.asked_heading;
+    o.given_speed = r.given_speed;
+    o.given_turn_rate = r.given_turn_rate;
+    o.given_heading = r.given_heading;
+    o.speed_clamped = r.speed_clamped ? 1 : 0;
+    o.turn_rate_clamped = r.turn_rate_clamped ? 1 : 0;
+    o.heading_clamped = r.heading_clamped ? 1 : 0;
+    *out = o;
+    return call.ok();
+  });
+}
+
 GAIT_API gait_result gait_controller_set_position(gait_controller* controller, gait_vec2 position,
                                                   gait_error* err) {
   Call call("gait_controller_set_position", err);

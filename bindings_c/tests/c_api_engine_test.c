@@ -550,6 +550,60 @@ static void test_thread_pool(void) {
   gait_thread_pool_destroy(pool);
 }
 
+/* The turn side and the steering report: error paths, then what a tick
+ * reports against what it was asked. */
+static void test_steering(void) {
+  gait_controller* c = make_controller(g_walker);
+  gait_steering_report r;
+  gait_controller_desc desc;
+  gait_controller* capped = NULL;
+  int i;
+  CHECK(c != NULL);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
+               gait_controller_set_turn_side(NULL, GAIT_TURN_SIDE_LEFT, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
+               gait_controller_set_turn_side(c, (gait_turn_side)3, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
+               gait_controller_set_turn_side(c, (gait_turn_side)-1, NULL));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_set_turn_side(c, GAIT_TURN_SIDE_RIGHT, NULL));
+  memset(&r, 0, sizeof r);
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_steering(NULL, &r, NULL));
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_steering(c, NULL, NULL));
+  r.struct_size = 5;
+  CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_steering(c, &r, NULL));
+  CHECK(r.struct_size == 5); /* a failing call writes nothing */
+  r.struct_size = 0;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_steering(c, &r, NULL));
+  CHECK(r.struct_size == sizeof r);
+  CHECK(r.asked_speed == 0.0f && r.speed_clamped == 0); /* before the first tick */
+  /* Walking straight at 1 m/s: given as asked, nothing clamped. */
+  for (i = 0; i < 240; ++i) CHECK(tick(c, DT, 0.0f, 1.0f, 0.0f));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_steering(c, &r, NULL));
+  CHECK(r.asked_speed == 1.0f);
+  CHECK(fabsf(r.given_speed - 1.0f) < 0.03f);
+  CHECK(r.speed_clamped == 0 && r.turn_rate_clamped == 0 && r.heading_clamped == 0);
+  /* A reversal turns right, as set, and asks more than max_turn_rate. */
+  CHECK(tick(c, DT, 0.0f, -1.0f, 3.14159265f));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_steering(c, &r, NULL));
+  CHECK(r.asked_turn_rate < -3.2f);
+  CHECK(r.turn_rate_clamped == 1);
+  /* A speed cap is a clamp. */
+  memset(&desc, 0, sizeof desc);
+  desc.asset = g_walker;
+  desc.max_speed = 0.6f;
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_create(&desc, &capped, NULL));
+  for (i = 0; i < 240; ++i) CHECK(tick(capped, DT, 0.0f, 1.2f, 0.0f));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_steering(capped, &r, NULL));
+  CHECK(r.asked_speed == 1.2f && r.speed_clamped == 1);
+  CHECK(fabsf(r.given_speed - 0.6f) < 0.03f);
+  /* Reset forgets the last tick. */
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_reset(capped, NULL));
+  CHECK_RESULT(GAIT_RESULT_OK, gait_controller_get_steering(capped, &r, NULL));
+  CHECK(r.asked_speed == 0.0f && r.speed_clamped == 0);
+  gait_controller_destroy(capped);
+  gait_controller_destroy(c);
+}
+
 int main(void) {
   static const named_test tests[] = {
       {"root_delta", test_root_delta},
@@ -561,6 +615,7 @@ int main(void) {
       {"memory", test_memory},
       {"tick_batch_parallel", test_tick_batch_parallel},
       {"thread_pool", test_thread_pool},
+      {"steering", test_steering},
   };
   return run_walker_suite("gait_c_api_engine_tests", tests, sizeof tests / sizeof tests[0]);
 }

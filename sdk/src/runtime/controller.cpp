@@ -168,15 +168,101 @@ FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
           m.rotation};
 }
 
+const char* turn_side_name(TurnSide s) {
+  switch (s) {
+    case TurnSide::kShorter: return "shorter";
+    case TurnSide::kLeft: return "left";
+    case TurnSide::kRight: return "right";
+  }
+  return "?";
+}
+
+float Controller::turn_error(float travel) const {
+  float err = wrap_angle(travel - path_.heading);
+  constexpr float kWide = 0.5f * kPi;               // the turn side's
+  constexpr float kReversal = 150.0f * kPi / 180.0f;  // kShorter's side is kept
+  float side = 0.0f;  // + left, - right, 0 the shorter way
+  switch (turn_side_) {
+    case TurnSide::kLeft: side = err < -kWide ? 1.0f : 0.0f; break;
+    case TurnSide::kRight: side = err > kWide ? -1.0f : 0.0f; break;
+    case TurnSide::kShorter:
+      if (std::abs(err) <= kReversal) break;
+      if (std::abs(last_query_.turn_rate) > 0.25f * settings_.max_turn_rate) {
+        side = last_query_.turn_rate;  // already turning hard: keep the side
+      } else {
+        // From straight: by the step the command comes in, left in the
+        // half cycle that starts as the left foot lands, right in the other
+        // (so a reversal asked at a random time goes either way).
+        const float n = static_cast<float>(asset_->cycle().frame_count);
+        float since = u_ - static_cast<float>(asset_->timeline(Side::kLeft).stance_start);
+        if (since < 0.0f) since += n;  // u_ and the stance start are in [0, n)
+        side = since < 0.5f * n ? 1.0f : -1.0f;
+      }
+      break;
+  }
+  if (side > 0.0f && err < 0.0f) err += 2.0f * kPi;
+  if (side < 0.0f && err > 0.0f) err -= 2.0f * kPi;
+  return err;
+}
+
+float Controller::steer_rate(float err) const {
+  // turn_gain x err beyond kFineBand; within it half the gain (continuous
+  // at the band's edge): a large change of direction is taken fast, while
+  // the few degrees a path or a fixed facing wanders by every step are
+  // steered out calmly.
+  const float a = std::abs(err);
+  const float g = settings_.turn_gain;
+  const float rate = a <= kFineBand ? 0.5f * g * a : 0.5f * g * kFineBand + g * (a - kFineBand);
+  return std::copysign(rate, err);
+}
+
+SteeringReport Controller::steering_report(Vec2 velocity, float heading) const {
+  SteeringReport r;
+  const Cycle& c = asset_->cycle();
+  const float asked = glm::length(velocity);
+  r.asked_speed = asked;
+  r.asked_heading = heading;
+  r.given_speed = speed();
+  const bool b0 = settings_.mode == ControllerMode::kPlaybackNoRepair;
+  r.given_heading = wrap_angle(path_.heading + chord_yaw_ + params_.facing);
+  if (state_ != LocomotionState::kWalking) {
+    // Stopping or standing: asked to walk, it is slower than the slowest walk.
+    r.speed_clamped = asked >= settings_.stand_speed;
+    r.heading_clamped =
+        std::abs(wrap_angle(r.given_heading - heading)) > SteeringReport::kHeadingTolerance;
+    return r;
+  }
+  const float travel = std::atan2(velocity.x, velocity.y);
+  r.asked_turn_rate = steer_rate(turn_error(travel));
+  const float speed_tolerance = SteeringReport::kSpeedTolerance + 0.02f * asked;
+  if (b0) {
+    // The baseline yaws the path itself and plays the cycle at the speed.
+    r.given_turn_rate = std::clamp(r.asked_turn_rate, -settings_.max_turn_rate,
+                                   settings_.max_turn_rate);
+    r.turn_rate_clamped = std::abs(r.asked_turn_rate) > settings_.max_turn_rate;
+  } else {
+    r.given_turn_rate = params_.turn * params_.cadence / c.duration();
+    r.turn_rate_clamped = std::abs(target_.turn * target_.cadence / c.duration() -
+                                   r.asked_turn_rate) > SteeringReport::kTurnRateTolerance;
+  }
+  r.speed_clamped =
+      std::abs(target_.stride * target_.cadence * v0_ - asked) > speed_tolerance;
+  r.heading_clamped = std::abs(wrap_angle(travel + chord_yaw_ + target_.facing - heading)) >
+                      SteeringReport::kHeadingTolerance;
+  return r;
+}
+
 void Controller::update_target(Vec2 velocity, float heading) {
   float speed = glm::length(velocity);
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
   float turn_rate = 0.0f, facing = params_.facing;
   if (state_ == LocomotionState::kWalking) {
     const float travel = std::atan2(velocity.x, velocity.y);
-    facing = wrap_angle(heading - travel);
-    const float err = wrap_angle(travel - path_.heading);
-    turn_rate = std::clamp(settings_.turn_gain * err, -settings_.max_turn_rate,
+    // The body's yaw averages path heading + chord_yaw_ + facing over a
+    // cycle (a source that walks a little askew of its hips has a chord_yaw_
+    // of a few degrees): ask for the offset that faces it where it is told.
+    facing = wrap_angle(heading - travel - chord_yaw_);
+    turn_rate = std::clamp(steer_rate(turn_error(travel)), -settings_.max_turn_rate,
                            settings_.max_turn_rate);
   } else {
     // Stopping: finish the step with the parameters it has.
@@ -216,13 +302,26 @@ void Controller::update_target(Vec2 velocity, float heading) {
   }
   if (best.sample < 0) return;  // no sample: keep the current target
   target_ = best.params;
+  // The facing grid is coarse (20 degrees by default) and a sample whose
+  // facing neighbour does not qualify is kept as it is: the few degrees of
+  // chord_yaw_ that straighten the source's own askew walk are added here,
+  // at most |chord_yaw_| (5 degrees at most) past the sample.
+  const float straighten = std::min(std::abs(chord_yaw_), kMaxStraighten);
+  target_.facing = wrap_angle(
+      target_.facing +
+      std::clamp(wrap_angle(facing - target_.facing), -straighten, straighten));
   quality_ = best.quality;
 }
 
 void Controller::step(float h, Vec2 velocity, float heading) {
   float speed = glm::length(velocity);
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
-  const bool want_stand = speed < settings_.stand_speed;
+  // Slower than the slowest walk the quality space gives, the character
+  // stands: it never walks faster than asked (the playback baseline has no
+  // quality space and walks at any speed).
+  const float slowest = settings_.mode == ControllerMode::kPlaybackNoRepair ? 0.0f
+                                                                            : index_->slowest_walk();
+  const bool want_stand = speed < std::max(settings_.stand_speed, slowest);
   if (want_stand) {
     if (state_ == LocomotionState::kWalking) {
       state_ = LocomotionState::kStopping;
@@ -248,10 +347,9 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   if (settings_.mode == ControllerMode::kPlaybackNoRepair) {
     // B0: play the cycle faster or slower and yaw the root toward the travel
     // direction; the stride, turn and facing stay those of the source.
-    const float travel = std::atan2(velocity.x, velocity.y);
-    const float err = wrap_angle(travel - path_.heading);
+    const float err = turn_error(std::atan2(velocity.x, velocity.y));
     if (state_ == LocomotionState::kWalking)
-      path_.heading = wrap_angle(path_.heading + std::clamp(settings_.turn_gain * err,
+      path_.heading = wrap_angle(path_.heading + std::clamp(steer_rate(err),
                                                             -settings_.max_turn_rate,
                                                             settings_.max_turn_rate) * h);
     const float sp = state_ == LocomotionState::kWalking ? speed : 0.0f;
@@ -421,7 +519,10 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
   }
   compute_pose();
   finish_tick();
-  if (report) *report = r;
+  if (report) {
+    r.steering = steering_report(desired_velocity, desired_heading);
+    *report = r;
+  }
   return Status::Ok();
 }
 

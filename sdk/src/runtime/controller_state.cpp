@@ -60,6 +60,7 @@ template <> constexpr int kEnumCount<LocomotionState> = 3;
 template <> constexpr int kEnumCount<FootPhase> = 4;
 template <> constexpr int kEnumCount<FootEventType> = 2;
 template <> constexpr int kEnumCount<Side> = 2;
+template <> constexpr int kEnumCount<TurnSide> = 3;
 
 // The structs of the state, field by field (a visitor V has operator() for
 // float, int, bool, the enums above, and these).
@@ -286,6 +287,7 @@ void Controller::visit_state(Visitor& v) {
   v(stop_target_);
   v(has_stop_target_);
   v(stop_stride_limit_);
+  v(turn_side_);
   v(since_query_);
   v(alpha_h_);
   v(alpha_);

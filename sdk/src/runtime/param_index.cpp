@@ -279,6 +279,19 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     return Status{StatusCode::kInternal,
                   std::string("ParamIndex::build: FLANN failed to build the tree: ") + e.what()};
   }
+  // The slowest straight walk solve() gives as asked: the first asked speed
+  // it meets within the tolerance. About 30 queries for a usual walk, 300
+  // for one that never meets it (then 0: no floor is known).
+  ParamIndex::Context context;
+  for (int i = 0; i <= 300; ++i) {
+    const float asked = 0.01f * static_cast<float>(i);
+    ParamSolution s;
+    if (!p->solve(asked, 0.0f, 0.0f, &context, &s).ok()) break;
+    if (std::fabs(s.speed - asked) <= kSlowestWalkTolerance + 0.02f * asked) {
+      p->slowest_walk_ = asked;
+      break;
+    }
+  }
   return std::shared_ptr<const ParamIndex>(std::move(p));
 }
 

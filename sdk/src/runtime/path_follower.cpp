@@ -144,7 +144,14 @@ FollowCommand PathFollower::update(Vec2 position, float stopping_distance) {
 }
 
 FollowCommand PathFollower::command_for(Controller& controller) {
-  const FollowCommand cmd = update(controller.position(), controller.stopping_distance());
+  FollowCommand cmd = update(controller.position(), controller.stopping_distance());
+  // Slower than the slowest walk of the controller's quality space, the
+  // controller would stand and never arrive: ask for that walk.
+  const float speed = glm::length(cmd.velocity);
+  const float slowest = controller.settings().mode == ControllerMode::kPlaybackNoRepair
+                            ? 0.0f
+                            : controller.index().slowest_walk();
+  if (speed > 0.0f && speed < slowest) cmd.velocity *= 1.0001f * slowest / speed;  // not below by round-off
   if (cmd.arrived && has_path()) controller.set_stop_target(points_.back());
   return cmd;
 }

@@ -53,10 +53,15 @@ struct ControllerSettings {
   RootMotion root_motion = RootMotion::kPelvis;
   // Cap on the desired speed (m/s); 0 = whatever the valid region allows.
   float max_speed = 0.0f;
-  // Path steering: desired turn rate = turn_gain * heading error (1/s),
-  // limited to max_turn_rate (rad/s).
-  float turn_gain = 2.5f;
-  float max_turn_rate = 2.5f;
+  // Path steering: desired turn rate = turn_gain * heading error (1/s;
+  // half of it within 10 degrees of the way), limited to max_turn_rate
+  // (rad/s). At 1.2 m/s a 90-degree change of direction settles within 5
+  // degrees in at most 0.75-0.85 s on the test clips and a reversal in
+  // 1.23-1.45 s (tests/integration/steering_test.cpp prints them; with a
+  // plain gain of 2.5 and 2.5 rad/s, 1.03-1.32 s and 1.67-2.0 s). Lower
+  // them for a calmer walk: the faster a turn, the faster the joints move.
+  float turn_gain = 5.0f;
+  float max_turn_rate = 3.2f;
   // Parameters approach their target with this time constant (s) ...
   float smoothing_time = 0.12f;
   // ... and change at most this fast: stride scale per second, turn per
@@ -65,8 +70,10 @@ struct ControllerSettings {
   float turn_rate = 8.0f;
   float facing_rate = 4.0f;
   float cadence_rate = 1.5f;
-  // Below this desired speed (m/s) the character finishes its step and
-  // stands on both feet.
+  // Below this desired speed (m/s), or below the slowest walk the quality
+  // space gives (ParamIndex::slowest_walk(): slower asked would walk
+  // faster than asked), the character finishes its step and stands on both
+  // feet.
   float stand_speed = 0.05f;
   // A tick longer than this (s) is split into substeps ...
   float max_substep = 1.0f / 60.0f;
@@ -95,10 +102,55 @@ struct FootState {
   float ik_residual = 0.0f;   // m the ankle misses its goal by
 };
 
+// Which way a large change of direction turns (Controller::set_turn_side).
+enum class TurnSide : uint8_t {
+  // The shorter way. A reversal (more than 150 degrees) that is already
+  // turning hard keeps its side, so a change near 180 degrees does not flip
+  // back and forth; one that starts from walking straight turns left in the
+  // half cycle that starts as the left foot lands, right in the other.
+  kShorter = 0,
+  kLeft = 1,   // a change of more than 90 degrees turns left (about +Y) ...
+  kRight = 2,  // ... or right; smaller ones always take the shorter way
+};
+const char* turn_side_name(TurnSide s);  // "shorter", "left", "right"
+
+// What the character does against what it was asked, after a tick, so that
+// a game can react (slow down before a corner, say, or stop asking a facing
+// the walk cannot hold).
+struct SteeringReport {
+  // Asked: the ground speed |desired velocity| (m/s); the turn rate the
+  // heading error asks, as ControllerSettings::turn_gain gives it, before
+  // max_turn_rate (rad/s, + left; 0 when not walking); the desired facing
+  // (rad, world yaw).
+  float asked_speed = 0.0f;
+  float asked_turn_rate = 0.0f;
+  float asked_heading = 0.0f;
+  // Given: the ground speed and path turn rate of the parameters in use,
+  // and the body's facing averaged over the cycle (the path root's yaw).
+  float given_speed = 0.0f;
+  float given_turn_rate = 0.0f;
+  float given_heading = 0.0f;
+  // Clamped: what the controller is heading for falls short of what was
+  // asked by more than the tolerances below, for good and not because it
+  // is still on its way: the speed is capped (max_speed), slower than the
+  // slowest walk (it stands) or outside the valid region; the turn rate is
+  // over max_turn_rate or outside the valid region; the facing is outside
+  // the valid region (or asked of a standing character).
+  bool speed_clamped = false;
+  bool turn_rate_clamped = false;
+  bool heading_clamped = false;
+  static constexpr float kSpeedTolerance = 0.02f;      // m/s, plus 2 % of the speed
+  static constexpr float kTurnRateTolerance = 0.05f;   // rad/s
+  static constexpr float kHeadingTolerance = 2.0f * kPi / 180.0f;  // rad
+};
+
 // What a tick did besides moving.
 struct TickReport {
   bool clamped = false;  // dt was longer than max_tick and was shortened
   int substeps = 0;
+  // After the tick (all zero when a far character only gathered the dt:
+  // ControllerLod::tick_interval).
+  SteeringReport steering;
 };
 
 // How the reported root moved in the last tick: root_transform() now
@@ -149,7 +201,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 2;
+inline constexpr uint32_t kControllerStateVersion = 3;
 
 class Controller {
  public:
@@ -204,6 +256,10 @@ class Controller {
   static constexpr int kMaxFootEvents = 32;
   std::span<const FootEvent> events() const { return {events_, static_cast<size_t>(event_count_)}; }
   int events_dropped() const { return events_dropped_; }
+  // Which way a change of direction of more than 90 degrees turns; kept
+  // until changed (reset() too keeps it), saved with the state.
+  void set_turn_side(TurnSide side) { turn_side_ = side; }
+  TurnSide turn_side() const { return turn_side_; }
   const ControllerLod& lod() const { return lod_; }
   // kInvalidArgument when tick_interval is outside [0, 1] or not finite.
   Status set_lod(const ControllerLod& lod);
@@ -254,6 +310,13 @@ class Controller {
   static void operator delete(void* p, std::pmr::memory_resource* memory);
   void step(float h, Vec2 velocity, float heading);
   void update_target(Vec2 velocity, float heading);
+  // The heading error to steer by, `travel` against the path: the shorter
+  // way, or the turn side's.
+  float turn_error(float travel) const;
+  // The turn rate a heading error asks (before max_turn_rate).
+  float steer_rate(float err) const;
+  static constexpr float kFineBand = 10.0f * kPi / 180.0f;
+  SteeringReport steering_report(Vec2 velocity, float heading) const;
   // The facing offset is tried as asked and halved up to this many times
   // (update_target()); each try has its own query context.
   static constexpr int kFacingRetries = 6;
@@ -326,6 +389,7 @@ class Controller {
   Vec2 stop_target_{0.0f};
   bool has_stop_target_ = false;
   float stop_stride_limit_ = 1.5f;  // largest stride of the fitted last step
+  TurnSide turn_side_ = TurnSide::kShorter;
   float since_query_ = 1e9f;
   float alpha_h_ = -1.0f;  // step(): the smoothing factor alpha_ for substep alpha_h_
   float alpha_ = 0.0f;
@@ -355,6 +419,7 @@ class Controller {
   ControllerLod lod_;
   PathState smooth_;            // the path root (RootMotion::kPath), heading = its yaw
   float chord_yaw_ = 0.0f;      // the cycle's root yaw averaged over its frames
+  static constexpr float kMaxStraighten = 5.0f * kPi / 180.0f;  // update_target()
   Vec2 body_lag_{0.0f};         // set_position(): the body's offset from the path (world, m)
   Transform out_root_;          // what root_transform() reports
   Transform last_out_root_;     // ... after the tick before

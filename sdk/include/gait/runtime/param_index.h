@@ -131,6 +131,14 @@ class ParamIndex {
   // Bytes the index holds besides its asset: the object, its arrays and
   // FLANN's tree (FLANN's own count of its pool and arrays).
   size_t memory_size() const;
+  // The slowest walk straight ahead, facing the path, that solve() gives at
+  // the speed asked (within kSlowestWalkTolerance): asked for less, it gives
+  // more (the quality space has nothing valid slower), so a controller
+  // asked for less stands instead (m/s; 0 when it walks as slowly as asked
+  // all the way down). Found by build(), from solve() itself, in 0.01 m/s
+  // steps up to 3 m/s.
+  float slowest_walk() const { return slowest_walk_; }
+  static constexpr float kSlowestWalkTolerance = 0.01f;  // m/s, plus 2 % of the speed
 
   // The best (lowest score) of the k nearest qualifying samples; ties go to
   // the nearer, then to the lower sample index. Errors: kInvalidArgument
@@ -190,6 +198,7 @@ class ParamIndex {
   // Distance^2 between two keys with the wrapped facing term.
   float key_distance_sq(const float a[4], const float b[4]) const;
   float neutral_speed_ = 0.0f;  // of the cycle (m/s)
+  float slowest_walk_ = 0.0f;
   std::shared_ptr<const MotionAsset> asset_;
   ParamIndexOptions options_;
   std::vector<int> ids_;       // sample index of each tree point

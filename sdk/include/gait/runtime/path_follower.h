@@ -57,7 +57,9 @@ class PathFollower {
   FollowCommand update(Vec2 position, float stopping_distance = 0.0f);
   // update() from the controller's state; on arrival the controller is told
   // where the path ends (Controller::set_stop_target), so that its last step
-  // lands there. What step() does before it ticks.
+  // lands there. A speed below the controller's slowest walk
+  // (ParamIndex::slowest_walk(), at which it would stand) is raised to it.
+  // What step() does before it ticks.
   FollowCommand command_for(Controller& controller);
   // command_for(controller), then controller.tick(dt, ...).
   Status step(Controller& controller, float dt, FollowCommand* command = nullptr);

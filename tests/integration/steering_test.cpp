@@ -1,0 +1,219 @@
+// Steering as a game asks for it, on every clip with its default bake: the
+// body faces the heading asked, changes of direction settle quickly and turn
+// the caller's way, a speed slower than the slowest walk stands instead of
+// walking faster, and the steering report says what was given.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "clip_cases.h"
+#include "gait/core/math.h"
+#include "gait/runtime/controller.h"
+#include "gait/runtime/param_index.h"
+
+namespace gait {
+namespace {
+
+using test::ClipCase;
+
+constexpr float kDt = 1.0f / 60.0f;
+constexpr float kDeg = kPi / 180.0f;
+
+class Steering : public testing::TestWithParam<ClipCase> {
+ protected:
+  void SetUp() override {
+    if (!GetParam().file.empty() && test::data_dir().empty()) return;  // the test skips
+    Result<BakeResult> baked = test::bake_case(GetParam());
+    ASSERT_TRUE(baked.ok()) << baked.status().to_string();
+    Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(baked->asset);
+    ASSERT_TRUE(index.ok()) << index.status().to_string();
+    index_ = *index;
+  }
+  std::unique_ptr<Controller> make(const ControllerSettings& s = {}) const {
+    Result<std::unique_ptr<Controller>> c = Controller::create(index_, s);
+    EXPECT_TRUE(c.ok()) << c.status().to_string();
+    return c.ok() ? std::move(c).value() : nullptr;
+  }
+  std::shared_ptr<const ParamIndex> index_;
+};
+
+Vec2 along(float heading, float speed) { return speed * Vec2(std::sin(heading), std::cos(heading)); }
+
+// A walk straight along +Z at `speed` for `ticks`, then toward `to` (rad):
+// how long the path heading takes to come within 5 degrees for good (s;
+// -1 if it never does in 6 s), and the farthest the walk goes to +x and -x
+// of the line it walked on.
+struct Turn {
+  float settle_s = -1.0f;
+  float left_m = 0.0f;   // +x
+  float right_m = 0.0f;  // -x
+};
+Turn turn(Controller& c, int ticks, float speed, float to) {
+  for (int t = 0; t < ticks; ++t) EXPECT_TRUE(c.tick(kDt, Vec2(0.0f, speed), 0.0f).ok());
+  const Vec2 from = c.position();
+  Turn r;
+  for (int t = 0; t < 360; ++t) {
+    EXPECT_TRUE(c.tick(kDt, along(to, speed), to).ok());
+    const bool within = std::abs(wrap_angle(c.path_heading() - to)) < 5.0f * kDeg;
+    if (!within) r.settle_s = -1.0f;
+    else if (r.settle_s < 0.0f) r.settle_s = static_cast<float>(t + 1) * kDt;
+    r.left_m = std::max(r.left_m, c.position().x - from.x);
+    r.right_m = std::max(r.right_m, from.x - c.position().x);
+  }
+  return r;
+}
+
+TEST_P(Steering, HeadingZeroFacesZero) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  // The source walks a little askew of its hips (CMU 02_01 by 3.3 degrees):
+  // the body's facing, averaged over the last two seconds of a walk
+  // straight ahead asked to face 0, is within 1 degree of it.
+  std::unique_ptr<Controller> c = make();
+  ASSERT_NE(c, nullptr);
+  double sx = 0.0, sz = 0.0;
+  for (int t = 0; t < 360; ++t) {
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, 1.2f), 0.0f).ok());
+    if (t < 240) continue;
+    const float yaw = yaw_of(c->root_transform().rotation);
+    sx += std::sin(yaw);
+    sz += std::cos(yaw);
+  }
+  const float mean = static_cast<float>(std::atan2(sx, sz));
+  std::printf("[ measure ] %s: mean facing %.2f deg\n", GetParam().name.c_str(), mean / kDeg);
+  EXPECT_LE(std::abs(mean), 1.0f * kDeg);
+}
+
+TEST_P(Steering, ChangesOfDirectionSettleQuickly) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  // At 1.2 m/s, commands given at four points of the cycle, to either side.
+  // Before the fast gain (turn_gain 2.5, max_turn_rate 2.5) a 90-degree
+  // change took 1.03-1.32 s and a reversal 1.67-2.0 s on these clips.
+  float worst90 = 0.0f, worst180 = 0.0f, widest = 0.0f;
+  for (int k = 0; k < 4; ++k) {
+    for (float side : {1.0f, -1.0f}) {
+      SCOPED_TRACE("phase " + std::to_string(k) + " side " + std::to_string(side));
+      std::unique_ptr<Controller> c = make();
+      ASSERT_NE(c, nullptr);
+      const Turn t90 = turn(*c, 240 + 16 * k, 1.2f, side * 0.5f * kPi);
+      ASSERT_GE(t90.settle_s, 0.0f);
+      worst90 = std::max(worst90, t90.settle_s);
+      c = make();
+      const Turn t180 = turn(*c, 240 + 16 * k, 1.2f, kPi);
+      ASSERT_GE(t180.settle_s, 0.0f);
+      worst180 = std::max(worst180, t180.settle_s);
+      widest = std::max(widest, std::max(t180.left_m, t180.right_m));
+    }
+  }
+  std::printf("[ measure ] %s: 90 deg in %.2f s, 180 deg in %.2f s, U-turn %.2f m wide\n",
+              GetParam().name.c_str(), worst90, worst180, widest);
+  EXPECT_LE(worst90, 0.9f);
+  EXPECT_LE(worst180, 1.5f);
+  EXPECT_LE(widest, 1.2f);  // a turn radius of at most 0.6 m
+}
+
+TEST_P(Steering, AReversalTurnsTheCallersWay) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  int lefts = 0, rights = 0;
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE("phase " + std::to_string(k));
+    const int ticks = 240 + 16 * k;  // over a whole cycle
+    for (TurnSide side : {TurnSide::kLeft, TurnSide::kRight}) {
+      std::unique_ptr<Controller> c = make();
+      ASSERT_NE(c, nullptr);
+      c->set_turn_side(side);
+      const Turn t = turn(*c, ticks, 1.2f, kPi);
+      ASSERT_GE(t.settle_s, 0.0f);
+      if (side == TurnSide::kLeft) {
+        EXPECT_GT(t.left_m, 0.3f);
+        EXPECT_LT(t.right_m, 0.05f);
+      } else {
+        EXPECT_GT(t.right_m, 0.3f);
+        EXPECT_LT(t.left_m, 0.05f);
+      }
+    }
+    // The caller's side holds for a change of more than 90 degrees, even
+    // the long way: 100 degrees to the right, turned left.
+    std::unique_ptr<Controller> c = make();
+    c->set_turn_side(TurnSide::kLeft);
+    const Turn t = turn(*c, ticks, 1.2f, -100.0f * kDeg);
+    ASSERT_GE(t.settle_s, 0.0f);
+    EXPECT_GT(t.left_m, 0.3f);
+    // The shorter way of an exact reversal is not always the same side:
+    // it depends on the step the command comes in.
+    c = make();
+    const Turn s = turn(*c, ticks, 1.2f, kPi);
+    (s.left_m > s.right_m ? lefts : rights) += 1;
+  }
+  EXPECT_GT(lefts, 0);
+  EXPECT_GT(rights, 0);
+}
+
+TEST_P(Steering, NeverWalksFasterThanAsked) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  const float slowest = index_->slowest_walk();
+  std::printf("[ measure ] %s: slowest walk %.2f m/s\n", GetParam().name.c_str(), slowest);
+  for (float asked = 0.06f; asked <= 0.6f; asked += 0.03f) {
+    SCOPED_TRACE("asked " + std::to_string(asked) + " m/s");
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    Vec2 at(0.0f);
+    TickReport r;
+    for (int t = 0; t < 360; ++t) {
+      ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, asked), 0.0f, &r).ok());
+      if (t == 239) at = c->position();
+    }
+    const float walked = glm::length(c->position() - at) / 2.0f;  // m/s over the last 2 s
+    EXPECT_LE(walked, asked + SteeringReport::kSpeedTolerance + 0.02f * asked);
+    if (asked < slowest) {
+      EXPECT_EQ(c->state(), LocomotionState::kStanding);
+      EXPECT_TRUE(r.steering.speed_clamped);  // the game is told it stands
+    } else {
+      EXPECT_EQ(c->state(), LocomotionState::kWalking);
+    }
+  }
+}
+
+TEST_P(Steering, TheReportSaysWhatWasGiven) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  std::unique_ptr<Controller> c = make();
+  ASSERT_NE(c, nullptr);
+  TickReport r;
+  // The source's own walk (stride 1, cadence 1) is always valid.
+  const Cycle& cycle = index_->asset().cycle();
+  const float own = cycle.cycle_length() / cycle.duration();
+  for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, own), 0.0f, &r).ok());
+  EXPECT_EQ(r.steering.asked_speed, own);
+  EXPECT_NEAR(r.steering.given_speed, c->speed(), 1e-6f);
+  EXPECT_NEAR(r.steering.given_speed, own, SteeringReport::kSpeedTolerance + 0.02f * own);
+  EXPECT_FALSE(r.steering.speed_clamped) << r.steering.given_speed << " m/s given";
+  EXPECT_FALSE(r.steering.turn_rate_clamped)
+      << r.steering.asked_turn_rate << " asked, " << r.steering.given_turn_rate << " given";
+  EXPECT_FALSE(r.steering.heading_clamped);
+  EXPECT_NEAR(r.steering.given_heading, 0.0f, 1.0f * kDeg);
+  // Walking north facing east: no clip has a valid sideways walk at its
+  // own speed (the controller faces nearer its travel), and says so.
+  for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, own), 0.5f * kPi, &r).ok());
+  EXPECT_TRUE(r.steering.heading_clamped);
+  EXPECT_FLOAT_EQ(r.steering.asked_heading, 0.5f * kPi);
+  EXPECT_GT(std::abs(wrap_angle(r.steering.given_heading - 0.5f * kPi)), 10.0f * kDeg);
+  // A reversal asks more than max_turn_rate.
+  ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, -own), kPi, &r).ok());
+  EXPECT_GT(std::abs(r.steering.asked_turn_rate), c->settings().max_turn_rate);
+  EXPECT_TRUE(r.steering.turn_rate_clamped);
+  // A speed cap.
+  ControllerSettings capped;
+  capped.max_speed = 0.6f;
+  c = make(capped);
+  for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, 1.2f), 0.0f, &r).ok());
+  EXPECT_TRUE(r.steering.speed_clamped);
+  EXPECT_NEAR(r.steering.given_speed, 0.6f, 0.03f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Clips, Steering, testing::ValuesIn(test::walking_clips()),
+                         test::clip_case_name);
+
+}  // namespace
+}  // namespace gait
