@@ -86,6 +86,40 @@ TEST_P(Steering, HeadingZeroFacesZero) {
   EXPECT_LE(std::abs(mean), 1.0f * kDeg);
 }
 
+TEST_P(Steering, TheChestFacesTheHeadingAsked) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  // Walking along +Z with a fixed facing: the legs face as far as the
+  // quality space allows (about 20-60 degrees at these speeds) and the
+  // spine turns the chest the rest of the way. Measured: the chest's mean
+  // error over the last two seconds, which includes its own sway with
+  // every step (CesiumMan's chest swings +-10 degrees in the source).
+  struct Case {
+    float speed, facing_deg;
+  };
+  for (const Case k : {Case{1.2f, 60.0f}, Case{1.2f, -60.0f}, Case{0.6f, 90.0f},
+                       Case{0.6f, -90.0f}}) {
+    SCOPED_TRACE(std::to_string(k.speed) + " m/s, facing " + std::to_string(k.facing_deg));
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    const float facing = k.facing_deg * kDeg;
+    double err = 0.0;
+    int n = 0;
+    for (int t = 0; t < 480; ++t) {
+      ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, k.speed), facing).ok());
+      if (t < 360) continue;
+      err += std::abs(wrap_angle(c->chest_heading() - facing));
+      ++n;
+    }
+    const float mean = static_cast<float>(err / n);
+    std::printf("[ measure ] %s: %.1f m/s facing %.0f deg: chest off by %.1f deg, twist %.0f deg\n",
+                GetParam().name.c_str(), k.speed, k.facing_deg, mean / kDeg,
+                c->upper_body_twist() / kDeg);
+    EXPECT_LE(mean, 10.0f * kDeg);
+    // Still walking where it is asked to.
+    EXPECT_NEAR(c->speed(), k.speed, 0.1f);
+  }
+}
+
 TEST_P(Steering, ChangesOfDirectionSettleQuickly) {
   GAIT_REQUIRE_CASE_DATA(GetParam());
   // At 1.2 m/s, commands given at four points of the cycle, to either side.
@@ -193,12 +227,18 @@ TEST_P(Steering, TheReportSaysWhatWasGiven) {
       << r.steering.asked_turn_rate << " asked, " << r.steering.given_turn_rate << " given";
   EXPECT_FALSE(r.steering.heading_clamped);
   EXPECT_NEAR(r.steering.given_heading, 0.0f, 1.0f * kDeg);
-  // Walking north facing east: no clip has a valid sideways walk at its
-  // own speed (the controller faces nearer its travel), and says so.
-  for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, own), 0.5f * kPi, &r).ok());
+  // Walking north with the chest 60 degrees left: what the legs cannot
+  // face the spine makes up, so it is given.
+  for (int t = 0; t < 240; ++t)
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, own), 60.0f * kDeg, &r).ok());
+  EXPECT_FALSE(r.steering.heading_clamped);
+  EXPECT_NEAR(r.steering.given_heading, 60.0f * kDeg, 2.0f * kDeg);
+  // Walking north facing south (backward): neither the legs nor the spine
+  // can, and it says so.
+  for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, own), kPi, &r).ok());
   EXPECT_TRUE(r.steering.heading_clamped);
-  EXPECT_FLOAT_EQ(r.steering.asked_heading, 0.5f * kPi);
-  EXPECT_GT(std::abs(wrap_angle(r.steering.given_heading - 0.5f * kPi)), 10.0f * kDeg);
+  EXPECT_FLOAT_EQ(r.steering.asked_heading, kPi);
+  EXPECT_GT(std::abs(wrap_angle(r.steering.given_heading - kPi)), 10.0f * kDeg);
   // A reversal asks more than max_turn_rate.
   ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, -own), kPi, &r).ok());
   EXPECT_GT(std::abs(r.steering.asked_turn_rate), c->settings().max_turn_rate);

@@ -207,7 +207,8 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   Vec3 prev_pts[kSideCount][2];
   Vec3 support_start[kSideCount];
   FootPhase prev_phase[kSideCount] = {FootPhase::kFlying, FootPhase::kFlying};
-  double skate = 0.0, path_err_sum = 0.0, quality_sum = 0.0;
+  double skate = 0.0, path_err_sum = 0.0, quality_sum = 0.0, facing_err_sum = 0.0;
+  int facing_ticks = 0;
   double skate_phase[kFootPhaseCount] = {0.0, 0.0, 0.0, 0.0};  // by the foot's phase
   int ik_fail = 0;
   size_t next_speed = 0, next_retarget = 0;
@@ -311,6 +312,12 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
     const float facing = yaw_of(root.rotation);
     const float heading_err = std::abs(wrap_angle(cmd.heading - facing));
     if (!cmd.arrived) {
+      // The chest against the facing the walk is asked for: the path's
+      // fixed facing, or the way the follower steers.
+      const float chest_err = std::abs(wrap_angle(ctl.chest_heading() - cmd.heading));
+      facing_err_sum += chest_err;
+      ++facing_ticks;
+      m.facing_error_deg_max = std::max(m.facing_error_deg_max, chest_err * 180.0f / kPi);
       if (heading_event < 0.0f && heading_err > 0.5f) heading_event = t;
       if (heading_event >= 0.0f && m.heading_response_s < 0.0f && heading_err < 5.0f * kPi / 180.0f)
         m.heading_response_s = t - heading_event;
@@ -358,6 +365,8 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
                                    (m.ticks * o.dt))
               : 0.0f;
   m.path_error_mean_m = m.ticks ? static_cast<float>(path_err_sum / m.ticks) : 0.0f;
+  m.facing_error_deg_mean =
+      facing_ticks ? static_cast<float>(facing_err_sum / facing_ticks * 180.0 / kPi) : 0.0f;
   m.ik_failure_fraction = m.ticks ? static_cast<float>(ik_fail) / (kSideCount * m.ticks) : 0.0f;
   m.pop_ratio = pop / source_pop;
   m.mean_quality = m.ticks ? static_cast<float>(quality_sum / m.ticks) : 0.0f;
@@ -386,6 +395,8 @@ nlohmann::ordered_json measures_json(const FollowMeasures& m) {
   j["path_error_mean_m"] = m.path_error_mean_m;
   j["path_error_max_m"] = m.path_error_max_m;
   j["heading_response_s"] = m.heading_response_s;
+  j["facing_error_deg_mean"] = m.facing_error_deg_mean;
+  j["facing_error_deg_max"] = m.facing_error_deg_max;
   j["speed_response_s"] = m.speed_response_s;
   j["pop_ratio"] = m.pop_ratio;
   j["joint_speed_peak_ratio"] = m.joint_speed_peak_ratio;
@@ -451,6 +462,22 @@ std::vector<PathSpec> standard_scenarios(int random_count) {
   {
     PathSpec* p = add("strafe_fixed_facing", {{3.0f, 0.0f}}, 0.3f);
     p->facing = 0.0f;  // face +Z, walk along +X
+  }
+  {
+    // Walking along +Z with the chest turned 60 degrees left, at 1.2 m/s,
+    // and 90 degrees right at 0.6 m/s.
+    PathSpec* p = add("strafe_60_at_1.2", {{0.0f, 8.0f}}, 1.2f);
+    p->facing = 60.0f * kPi / 180.0f;
+    p = add("strafe_90_at_0.6", {{0.0f, 5.0f}}, 0.6f);
+    p->facing = -0.5f * kPi;
+  }
+  {
+    // Clicked targets that change the direction by 90 and 180 degrees
+    // after 4 s of walking along +Z (the walk is near (0, 4.7) by then).
+    PathSpec* p = add("turn_90", {{0.0f, 20.0f}}, 1.2f);
+    p->retargets = {{4.0f, Vec2(6.0f, 4.7f)}};
+    p = add("turn_180", {{0.0f, 20.0f}}, 1.2f);
+    p->retargets = {{4.0f, Vec2(0.0f, -2.0f)}};
   }
   for (int seed = 1; seed <= random_count; ++seed) {
     std::mt19937 rng(static_cast<unsigned>(seed));

@@ -94,6 +94,7 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
 
 void Controller::reset() {
   body_lag_ = Vec2(0.0f);
+  twist_ = 0.0f;
   u_ = stand_frames_[0];
   stand_at_ = u_;
   path_ = {};
@@ -116,6 +117,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   if (!finite2(position) || !std::isfinite(heading))
     return {StatusCode::kInvalidArgument, "teleport: position and heading must be finite"};
   path_.position = position;
+  twist_ = 0.0f;  // the chest faces the heading with the body
   // The world facing is path heading + theta(u) + facing offset.
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
@@ -224,7 +226,7 @@ SteeringReport Controller::steering_report(Vec2 velocity, float heading) const {
   r.asked_heading = heading;
   r.given_speed = speed();
   const bool b0 = settings_.mode == ControllerMode::kPlaybackNoRepair;
-  r.given_heading = wrap_angle(path_.heading + chord_yaw_ + params_.facing);
+  r.given_heading = wrap_angle(path_.heading + chord_yaw_ + params_.facing + twist_);
   if (state_ != LocomotionState::kWalking) {
     // Stopping or standing: asked to walk, it is slower than the slowest walk.
     r.speed_clamped = asked >= settings_.stand_speed;
@@ -247,8 +249,9 @@ SteeringReport Controller::steering_report(Vec2 velocity, float heading) const {
   }
   r.speed_clamped =
       std::abs(target_.stride * target_.cadence * v0_ - asked) > speed_tolerance;
-  r.heading_clamped = std::abs(wrap_angle(travel + chord_yaw_ + target_.facing - heading)) >
-                      SteeringReport::kHeadingTolerance;
+  r.heading_clamped =
+      std::abs(wrap_angle(travel + chord_yaw_ + target_.facing + twist_goal(velocity, heading) -
+                          heading)) > SteeringReport::kHeadingTolerance;
   return r;
 }
 
@@ -372,6 +375,12 @@ void Controller::step(float h, Vec2 velocity, float heading) {
                                          settings_.facing_rate * h));
   params_.cadence = approach(params_.cadence, target_.cadence, alpha, settings_.cadence_rate * h);
   params_.cadence = std::max(params_.cadence, 0.05f);
+  // The upper body makes up what the legs' facing falls short of, walking;
+  // coming to a stand and standing it holds its twist.
+  if (state_ == LocomotionState::kWalking) {
+    const float dt = wrap_angle(twist_goal(velocity, heading) - twist_);
+    twist_ += std::clamp(dt * alpha, -settings_.facing_rate * h, settings_.facing_rate * h);
+  }
 
   const Cycle& c = asset_->cycle();
   const float n = static_cast<float>(c.frame_count);
@@ -527,6 +536,42 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
 }
 
 void Controller::compute_pose() {
+  pose_body();
+  if (twist_ != 0.0f) twist_upper_body();
+}
+
+void Controller::twist_upper_body() {
+  // Each spine joint turns by an equal share of the twist about the
+  // vertical, so the chest turns by all of it; FK then refreshes everything
+  // above the hips (arms, neck and head follow the chest).
+  const std::span<const int> spine = asset_->spine();
+  const std::vector<int>& parents = asset_->cycle().skeleton.parents;
+  const Quat share = yaw_rotation(twist_ / static_cast<float>(spine.size()));
+  for (const int k : spine)  // model_ still holds the untwisted pose here
+    local_[k].rotation =
+        glm::normalize(glm::inverse(model_[parents[k]].rotation) * share * model_[k].rotation);
+  for (const int k : asset_->upper_body()) model_[k] = model_[parents[k]] * local_[k];
+}
+
+float Controller::twist_goal(Vec2 velocity, float heading) const {
+  // What the legs' facing falls short of the asked one, within the spine's
+  // limits: kTwistPerJoint per joint, kMaxTwist in all.
+  const size_t n = asset_->spine().size();
+  if (n == 0 || settings_.mode != ControllerMode::kGait) return 0.0f;
+  const float limit = std::min(kMaxTwist, kTwistPerJoint * static_cast<float>(n));
+  const float travel = std::atan2(velocity.x, velocity.y);
+  return std::clamp(wrap_angle(heading - travel - chord_yaw_ - target_.facing), -limit, limit);
+}
+
+float Controller::chest_heading() const {
+  const Transform root = root_transform();
+  const int chest = asset_->chest();
+  if (chest == kNoJoint) return yaw_of(root.rotation);
+  const Vec3 f = root.rotation * (model_[chest].rotation * asset_->chest_forward());
+  return std::atan2(f.x, f.z);
+}
+
+void Controller::pose_body() {
   const Cycle& c = asset_->cycle();
   const int j = c.joint_count();
   // The sampler's scratch: on the stack (hot in cache for every controller a

@@ -288,6 +288,7 @@ void Controller::visit_state(Visitor& v) {
   v(has_stop_target_);
   v(stop_stride_limit_);
   v(turn_side_);
+  v(twist_);
   v(since_query_);
   v(alpha_h_);
   v(alpha_);

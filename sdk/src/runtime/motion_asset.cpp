@@ -54,6 +54,46 @@ int phase_start(const std::vector<FootPhase>& phases, FootPhase ph) {
 
 }  // namespace
 
+void MotionAsset::find_spine(MotionAsset* a) {
+  const Cycle& c = a->cycle_;
+  const Skeleton& sk = c.skeleton;
+  const int j = c.joint_count();
+  std::vector<int> below(static_cast<size_t>(j), 1);  // subtree sizes
+  std::vector<char> leg(static_cast<size_t>(j), 0);   // a leg is in the subtree
+  for (int s = 0; s < kSideCount; ++s) leg[static_cast<size_t>(c.legs.legs[s].upper)] = 1;
+  for (int k = j - 1; k >= 0; --k) {  // parents precede children
+    const int p = sk.parents[k];
+    if (p == kNoJoint) continue;
+    below[static_cast<size_t>(p)] += below[static_cast<size_t>(k)];
+    leg[static_cast<size_t>(p)] |= leg[static_cast<size_t>(k)];
+  }
+  // Up from the hips through the largest branch without a leg, until a
+  // joint with two or more limbs (branches of two joints or more) on it.
+  int at = c.legs.hips;
+  for (int guard = 0; guard < j; ++guard) {
+    int best = kNoJoint, limbs = 0;
+    for (int k = at + 1; k < j; ++k) {
+      if (sk.parents[k] != at || leg[static_cast<size_t>(k)]) continue;
+      if (below[static_cast<size_t>(k)] >= 2) ++limbs;
+      if (best == kNoJoint || below[static_cast<size_t>(k)] > below[static_cast<size_t>(best)]) best = k;
+    }
+    if (at != c.legs.hips && limbs >= 2) break;  // `at` is the chest
+    if (best == kNoJoint || below[static_cast<size_t>(best)] < 2) break;
+    at = best;
+    a->spine_.push_back(at);
+  }
+  if (a->spine_.empty() || a->spine_.size() > kMaxSpineJoints) {
+    a->spine_.clear();
+    return;
+  }
+  for (int k = 0; k < j; ++k)
+    if (sk.is_descendant(k, a->spine_.front())) a->upper_body_.push_back(k);
+  Vec3 f(0.0f);
+  for (int i = 0; i < c.frame_count; ++i)
+    f += glm::inverse(a->model(i)[a->chest()].rotation) * Vec3(0.0f, 0.0f, 1.0f);
+  if (glm::length(f) > 1e-3f) a->chest_forward_ = glm::normalize(f);
+}
+
 Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
                                                                 QualitySettings settings) {
   GAIT_RETURN_IF_ERROR(cycle.validate());
@@ -112,6 +152,7 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
     for (int k = 0; k < j; ++k)
       if (c.skeleton.is_descendant(k, l.upper)) a->leg_chains_[s].push_back(k);
   }
+  find_spine(a.get());
   // The continuity reference: the source's own largest per-frame turn of
   // each leg segment, in the root frame.
   auto segment_points = [&](int f, int s, Vec3 pts[4]) {
@@ -229,6 +270,7 @@ size_t MotionAsset::memory_size() const {
   for (const auto& p : c.phases) bytes += p.capacity() * sizeof(FootPhase);
   bytes += samples_.capacity() * sizeof(QualitySample) + model_.capacity() * sizeof(Transform);
   for (const auto& l : leg_chains_) bytes += l.capacity() * sizeof(int);
+  bytes += (spine_.capacity() + upper_body_.capacity()) * sizeof(int);
   return bytes;
 }
 

@@ -98,6 +98,11 @@ struct FollowMeasures {
   float path_error_mean_m = 0.0f;
   float path_error_max_m = 0.0f;
   float heading_response_s = -1.0f;  // after a corner: to within 5 deg (-1: none)
+  // The chest's facing (Controller::chest_heading()) against the one the
+  // walk is asked for (the path's fixed facing, or the follower's heading),
+  // per tick until arrival: mean and largest, degrees.
+  float facing_error_deg_mean = 0.0f;
+  float facing_error_deg_max = 0.0f;
   float speed_response_s = -1.0f;    // after a speed change: to 90 % (-1: none)
   float pop_ratio = 0.0f;         // largest joint angular-velocity change / source's
   float ik_failure_fraction = 0.0f;  // ticks with an ankle residual > 1 mm
@@ -138,7 +143,9 @@ std::string follow_report_json(const FollowMeasures& gait, const FollowMeasures*
 
 // The standard scenarios of the path-following suite:
 // straight, corner, U-turn, circles r = 1, 2, 5 m, figure-8, zigzag, speed
-// changes, strafe, and `random_count` random click sequences from fixed seeds.
+// changes, strafe, strafes facing 60 degrees at 1.2 m/s and 90 at 0.6,
+// clicks that turn 90 and 180 degrees, and `random_count` random click
+// sequences from fixed seeds.
 std::vector<PathSpec> standard_scenarios(int random_count = 20);
 
 }  // namespace gait

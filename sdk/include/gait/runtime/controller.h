@@ -126,7 +126,8 @@ struct SteeringReport {
   float asked_turn_rate = 0.0f;
   float asked_heading = 0.0f;
   // Given: the ground speed and path turn rate of the parameters in use,
-  // and the body's facing averaged over the cycle (the path root's yaw).
+  // and the chest's facing averaged over the cycle (the path root's yaw
+  // plus the upper body's twist).
   float given_speed = 0.0f;
   float given_turn_rate = 0.0f;
   float given_heading = 0.0f;
@@ -135,7 +136,8 @@ struct SteeringReport {
   // is still on its way: the speed is capped (max_speed), slower than the
   // slowest walk (it stands) or outside the valid region; the turn rate is
   // over max_turn_rate or outside the valid region; the facing is outside
-  // the valid region (or asked of a standing character).
+  // the valid region and the upper body's twist together (or asked of a
+  // standing character).
   bool speed_clamped = false;
   bool turn_rate_clamped = false;
   bool heading_clamped = false;
@@ -276,6 +278,12 @@ class Controller {
   float speed() const;
   float stopping_distance() const;
   int joint_count() const { return static_cast<int>(local_.size()); }
+  // Where the chest faces (world yaw, rad): its forward direction
+  // (MotionAsset::chest_forward()) in the pose; the root's facing for a
+  // skeleton without a spine. The spine turns it toward the facing asked
+  // where the legs cannot face that way.
+  float chest_heading() const;
+  float upper_body_twist() const { return twist_; }
   const ParamIndex& index() const { return *index_; }
   const MotionAsset& asset() const { return index_->asset(); }
 
@@ -341,7 +349,19 @@ class Controller {
   // event reports it.
   FootLock landing_lock(Side s, PathState body, float u, float ahead) const;
   FootLock landing_lock(Side s, const PhaseState& ph) const;
-  void compute_pose();
+  void compute_pose();  // pose_body(), then the upper body's twist
+  void pose_body();     // the sampled pose and the repaired legs
+  // Orientation warping of the upper body: where the quality space has no
+  // valid walk with the facing asked (walking sideways, say), the legs face
+  // as far as it allows and the spine turns the chest the rest of the way.
+  // twist_ is the chest's turn against the hips (rad, + left), shared
+  // equally by the spine joints (MotionAsset::spine()), at most
+  // kTwistPerJoint each and kMaxTwist in all.
+  static constexpr float kTwistPerJoint = 45.0f * kPi / 180.0f;
+  static constexpr float kMaxTwist = 90.0f * kPi / 180.0f;
+  float twist_goal(Vec2 velocity, float heading) const;
+  void twist_upper_body();
+  float twist_ = 0.0f;
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
   FootLock fk_lock_at(Side s, const Transform& root, float u) const;

@@ -100,6 +100,19 @@ class MotionAsset {
   // Joints below each upper leg (inclusive), in topological order: what IK
   // changes and FK must refresh.
   std::span<const int> leg_chain(Side s) const { return leg_chains_[static_cast<int>(s)]; }
+  // The spine: the joints from just above the hips up to the chest (the
+  // first joint with two or more limbs below it, the arms and the neck),
+  // found from the skeleton; empty for a skeleton with nothing above the
+  // hips. The controller twists them to turn the chest (orientation
+  // warping of the upper body).
+  std::span<const int> spine() const { return spine_; }
+  int chest() const { return spine_.empty() ? kNoJoint : spine_.back(); }
+  // Every joint at or below the first spine joint, in topological order:
+  // what FK refreshes after a twist.
+  std::span<const int> upper_body() const { return upper_body_; }
+  // The chest's forward direction in its own frame: the source cycle's
+  // root-space forward (+Z) seen from the chest, averaged over the frames.
+  Vec3 chest_forward() const { return chest_forward_; }
   int valid_sample_count() const { return valid_count_; }
   // Bytes the asset holds: the object and every array it owns (the
   // skeleton's names included), by capacity.
@@ -116,6 +129,8 @@ class MotionAsset {
 
  private:
   MotionAsset() = default;
+  static constexpr size_t kMaxSpineJoints = 8;  // more is not a spine
+  static void find_spine(MotionAsset* a);
   Cycle cycle_;
   QualitySettings settings_;
   ParamBox box_;
@@ -124,6 +139,9 @@ class MotionAsset {
   LegGeometry legs_[kSideCount];
   FootTimeline timelines_[kSideCount];
   std::vector<int> leg_chains_[kSideCount];
+  std::vector<int> spine_;
+  std::vector<int> upper_body_;
+  Vec3 chest_forward_{0.0f, 0.0f, 1.0f};
   int valid_count_ = 0;
   float source_turn_[kSideCount][3] = {};
 };
