@@ -378,8 +378,10 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   // The upper body makes up what the legs' facing falls short of, walking;
   // coming to a stand and standing it holds its twist.
   if (state_ == LocomotionState::kWalking) {
-    const float dt = wrap_angle(twist_goal(velocity, heading) - twist_);
+    const float goal = twist_goal(velocity, heading);
+    const float dt = wrap_angle(goal - twist_);
     twist_ += std::clamp(dt * alpha, -settings_.facing_rate * h, settings_.facing_rate * h);
+    if (goal == 0.0f && std::abs(twist_) < 1e-4f) twist_ = 0.0f;  // straight again: no twist to pose
   }
 
   const Cycle& c = asset_->cycle();
@@ -558,9 +560,14 @@ float Controller::twist_goal(Vec2 velocity, float heading) const {
   // limits: kTwistPerJoint per joint, kMaxTwist in all.
   const size_t n = asset_->spine().size();
   if (n == 0 || settings_.mode != ControllerMode::kGait) return 0.0f;
+  // The first kTwistBand of a shortfall is left to the legs (it is within
+  // SteeringReport::kHeadingTolerance): a walk that faces nearly as asked
+  // does not twist (nor pay for it) for the legs' small facing offsets.
   const float limit = std::min(kMaxTwist, kTwistPerJoint * static_cast<float>(n));
   const float travel = std::atan2(velocity.x, velocity.y);
-  return std::clamp(wrap_angle(heading - travel - chord_yaw_ - target_.facing), -limit, limit);
+  const float shortfall = wrap_angle(heading - travel - chord_yaw_ - target_.facing);
+  const float beyond = std::max(0.0f, std::abs(shortfall) - kTwistBand);
+  return std::copysign(std::min(beyond, limit), shortfall);
 }
 
 float Controller::chest_heading() const {

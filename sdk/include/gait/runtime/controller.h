@@ -359,6 +359,7 @@ class Controller {
   // kTwistPerJoint each and kMaxTwist in all.
   static constexpr float kTwistPerJoint = 45.0f * kPi / 180.0f;
   static constexpr float kMaxTwist = 90.0f * kPi / 180.0f;
+  static constexpr float kTwistBand = 1.0f * kPi / 180.0f;
   float twist_goal(Vec2 velocity, float heading) const;
   void twist_upper_body();
   float twist_ = 0.0f;
