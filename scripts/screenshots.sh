@@ -3,6 +3,8 @@
 #   sample_walking.png       the character on a clicked path (the first-run view)
 #   sample_overlays.png      close-up: foot phases, lock points, IK goals, leg capsules
 #   sample_valid_region.png  the valid-region slice with the current point while turning
+#   sample_facing.png        walking with the chest turned toward a point (script `face`,
+#                            as holding L does toward the mouse)
 # Two scripted runs of the sample under a private Xvfb (Mesa software GL),
 # with a fixed frame time so the pictures do not depend on the machine's speed.
 # The characters are CesiumMan (skinned mesh) and CMU 02_01 (BVH, capsule
@@ -10,7 +12,8 @@
 # built-in walker without it.
 #
 # Usage: scripts/screenshots.sh [BUILD_DIR]   (default: build/default; the
-# sample is built there if missing).
+# sample is built there if missing). GAIT_SCREENSHOTS="facing" (any of
+# walking, overlays, facing) makes only those.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -98,6 +101,23 @@ cat >"$tmp/bvh.script" <<EOF
 2.5  quit
 EOF
 
-run "$tmp/mesh.script" "${mesh_character[@]}"
-run "$tmp/bvh.script" "${bvh_character[@]}"
+cat >"$tmp/facing.script" <<EOF
+# Walking along +Z with the chest toward a point ahead and to the right:
+# the legs face as far as the valid region allows, the spine the rest.
+0    overlay all off
+0    overlay shadow on
+0    overlay skeleton on
+0    overlay path on
+0    camera 200 55 4
+0    follow on
+0.3  click 0 6
+0.3  face -4 5
+2.8  screenshot $out/sample_facing.png
+2.9  quit
+EOF
+
+only="${GAIT_SCREENSHOTS:-walking overlays facing}"
+case " $only " in *" walking "*) run "$tmp/mesh.script" "${mesh_character[@]}" ;; esac
+case " $only " in *" overlays "*) run "$tmp/bvh.script" "${bvh_character[@]}" ;; esac
+case " $only " in *" facing "*) run "$tmp/facing.script" "${bvh_character[@]}" ;; esac
 ls -l "$out"/sample_*.png

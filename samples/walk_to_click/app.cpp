@@ -198,6 +198,26 @@ void App::handle_clicks() {
   clicks_.clear();
 }
 
+void App::update_face_target() {
+  if (!session_.ready()) return;
+  std::optional<Vec2> at = face_point_;
+  if (face_mouse_ && !ImGui::GetIO().WantCaptureMouse)
+    at = pick(static_cast<float>(cursor_x_), static_cast<float>(cursor_y_));
+  if (!at && !facing_overridden_) return;
+  PathFollowerSettings f = session_.settings().follower;
+  if (at) {
+    // Toward the point; near it the direction is undefined, so keep the last.
+    const Vec2 d = *at - session_.controller().position();
+    if (glm::length(d) > 0.25f) f.facing = std::atan2(d.x, d.y);
+    facing_overridden_ = true;
+  } else {
+    f.facing = fixed_facing_ ? std::optional<float>(facing_deg_ * kPi / 180.0f) : std::nullopt;
+    facing_overridden_ = false;
+  }
+  state_dirty_ = true;
+  session_.set_follower(f);
+}
+
 void App::run_script() {
   if (!session_.ready()) return;
   while (std::optional<ScriptCommand> c = script_.next_due(clock_)) {
@@ -235,6 +255,9 @@ void App::run_script() {
           f.facing = fixed_facing_ ? std::optional<float>(c->value) : std::nullopt;
           session_.set_follower(f);
         }
+        break;
+      case ScriptOp::kFace:
+        face_point_ = c->on ? std::optional<Vec2>(c->a) : std::nullopt;
         break;
       case ScriptOp::kSpeed: {
         speed_ = c->value;
@@ -395,6 +418,7 @@ int App::run() {
     ImGui::NewFrame();
     handle_clicks();
     run_script();
+    update_face_target();
     if (session_.ready()) {
       float sim_dt = paused_ ? 0.0f : dt * time_scale_;
       if (paused_ && step_once_) sim_dt = 1.0f / 60.0f;
@@ -495,9 +519,12 @@ void App::on_scroll(GLFWwindow* w, double, double dy) {
 
 void App::on_key(GLFWwindow* w, int key, int, int action, int) {
   App* app = static_cast<App*>(glfwGetWindowUserPointer(w));
+  // Held, not toggled: the chest faces the mouse while L is down.
+  if (key == GLFW_KEY_L && action == GLFW_RELEASE) app->face_mouse_ = false;
   if (action != GLFW_PRESS) return;
   // Keys typed into the panel (the file path) are the panel's.
   if (app->imgui_ready_ && ImGui::GetIO().WantCaptureKeyboard) return;
+  if (key == GLFW_KEY_L) app->face_mouse_ = true;
   if (key == GLFW_KEY_ESCAPE) app->quit_ = true;
   if (key == GLFW_KEY_SPACE) app->paused_ = !app->paused_;
   if (key == GLFW_KEY_PERIOD) {

@@ -126,6 +126,13 @@ class App {
   float speed_ = 1.2f;
   bool fixed_facing_ = false;
   float facing_deg_ = 0.0f;
+  // Facing a point while walking: the ground under the mouse while L is
+  // held, or a script's `face` point. The follower's facing is set toward
+  // it each frame, and given back to the panel's choice when it ends.
+  bool face_mouse_ = false;
+  std::optional<Vec2> face_point_;
+  bool facing_overridden_ = false;
+  void update_face_target();
   float time_scale_ = 1.0f;
   bool paused_ = false;
   bool step_once_ = false;

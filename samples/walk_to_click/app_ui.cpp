@@ -255,7 +255,7 @@ void App::draw_panel() {
   ui_rects_.emplace_back(pos.x, pos.y, pos.x + size.x, pos.y + size.y);
   ImGui::TextWrapped(
       "Click the ground: walk there. Shift-click: add a waypoint. Right-drag: orbit, "
-      "middle-drag: pan, wheel: zoom. Space: pause, '.': step, F: follow, C: clear, Esc: quit.");
+      "middle-drag: pan, wheel: zoom. Space: pause, '.': step, F: follow, C: clear, hold L: face the mouse, Esc: quit.");
   ImGui::Separator();
 
   if (ImGui::CollapsingHeader("Character", ImGuiTreeNodeFlags_DefaultOpen)) {

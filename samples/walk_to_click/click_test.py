@@ -3,8 +3,9 @@
 
 Starts a private Xvfb (Mesa software GL), runs the sample with --state-out,
 clicks on the ground with xdotool (real X input events: pointer motion,
-button presses, the shift key), and checks from the state file that the
-character walked to every clicked target and stood still there. Saves a
+button presses, the shift key, L held to face the mouse), and checks from
+the state file that the character walked to every clicked target and stood
+still there, and that its chest faced the mouse while L was held. Saves a
 screenshot of the last frame.
 
 The screen position of a world point comes from the camera the sample
@@ -17,6 +18,7 @@ server could be started; under CI=true that is a failure instead).
 
 import argparse
 import json
+import math
 import os
 import shutil
 import signal
@@ -31,6 +33,13 @@ SKIP = 77
 # shift-click path (a target and two appended waypoints).
 CLICKS = [(1.0, -3.0), (-2.0, -1.5), (0.0, 1.0)]
 SHIFT_PATH = [(1.0, 0.5), (-1.0, -2.5), (-2.5, 0.5)]
+# Then a walk along -z from the last target holding L with the mouse on a
+# point ahead and to the side (the chest turns 25-50 degrees off the way of
+# travel), looked at between FACE_WINDOW_Z (after the walk's first turn,
+# before it slows down to stop).
+FACE_WALK = ((-2.5, -3.0), (-0.5, -3.5))
+FACE_WINDOW_Z = (-1.0, -2.3)
+FACE_TOL_DEG = 15.0
 REACH_M = 0.3        # the character must come this close to each target
 CLICK_TOL_M = 0.08   # the sample must put the target this close to the aimed point
 
@@ -368,6 +377,57 @@ def main():
         print(f"  shift-click path of {len(SHIFT_PATH)}: stood at ({c['position'][0]:.3f}, "
               f"{c['position'][1]:.3f}) after {time.time() - t0:.1f} s")
 
+        # A walk with L held and the mouse on a point ahead and to the left:
+        # the chest turns toward the mouse (the follower's facing is set
+        # toward it each frame), and back along the path once L is let go.
+        (tx, tz), (mx, mz) = FACE_WALK
+        px, py = clickable_pixel(state, tx, tz)
+        xdotool(display, "mousemove", "--window", wid, str(px), str(py), "click", "1")
+        expected.append(((tx, tz), "target"))
+        fx, fy = clickable_pixel(state, mx, mz)
+        xdotool(display, "mousemove", "--window", wid, str(fx), str(fy), "keydown", "l")
+        # The chest sways with every step (CesiumMan's by +-10 degrees): the
+        # median of the looks while the walk is between FACE_WINDOW_Z, after
+        # its first turn and before it slows down to stop.
+        errs, asked = [], []
+        deadline = time.time() + 30
+        while time.time() < deadline:
+            if sample.poll() is not None:
+                fail(f"the sample exited ({sample.returncode}) during the walk facing the mouse")
+            s_ = read_state(state_path)
+            c = (s_ or {}).get("character") or {}
+            if c.get("state") == "walking" and c.get("asked_facing") is not None:
+                z = c["position"][1]
+                if FACE_WINDOW_Z[1] < z < FACE_WINDOW_Z[0]:
+                    want = math.atan2(mx - c["position"][0], mz - z)
+                    errs.append(abs(math.degrees(math.remainder(c["chest_heading"] - want,
+                                                                2 * math.pi))))
+                    asked.append(abs(math.degrees(math.remainder(c["asked_facing"] - want,
+                                                                 2 * math.pi))))
+                elif z <= FACE_WINDOW_Z[1]:
+                    break
+            time.sleep(0.03)
+        if len(errs) < 3:
+            fail(f"only {len(errs)} looks at the walk facing the mouse between z = "
+                 f"{FACE_WINDOW_Z[0]} and {FACE_WINDOW_Z[1]}")
+        face_err = sorted(errs)[len(errs) // 2]
+        print(f"  walk facing the mouse at ({mx}, {mz}): chest {face_err:.1f} deg off it "
+              f"(median of {len(errs)} looks, {min(errs):.1f}-{max(errs):.1f}), the "
+              f"follower's facing {max(asked):.1f} deg off at most")
+        xdotool(display, "keyup", "l")
+        state = wait_state(state_path, "the walk facing the mouse to end",
+                           lambda s: walk_done(s, len(expected)), 40, sample)
+        c = state["character"]
+        finals.append(((tx, tz), tuple(c["position"])))
+        # The release comes through the window system: wait for it.
+        deadline = time.time() + 10
+        released = False
+        while time.time() < deadline and not released:
+            s_ = read_state(state_path)
+            released = s_ is not None and (s_.get("character") or {}).get("asked_facing",
+                                                                           0.0) is None
+            time.sleep(0.05)
+
         xdotool(display, "key", "Escape")  # to the window under the pointer
         try:
             code = sample.wait(timeout=20)
@@ -416,6 +476,11 @@ def main():
         if dist(aim, stood) > REACH_M:
             problems.append(f"after walking to ({aim[0]}, {aim[1]}) the character stood "
                             f"{dist(aim, stood):.3f} m away (limit {REACH_M} m)")
+    if face_err > FACE_TOL_DEG:
+        problems.append(f"holding L, the chest faced {face_err:.1f} deg away from the mouse "
+                        f"(limit {FACE_TOL_DEG})")
+    if not released:
+        problems.append("after L was let go the follower still had a fixed facing")
     final = state["character"]
     if final["state"] != "standing":
         problems.append(f"at exit the character was {final['state']}, not standing")

@@ -124,6 +124,15 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text,
       } else {
         GAIT_RETURN_IF_ERROR(arg_count(1, 1, "path alone"));
       }
+    } else if (op == "face") {
+      c.op = ScriptOp::kFace;
+      c.on = !(args.size() == 1 && args[0] == "off");
+      if (c.on) {
+        GAIT_RETURN_IF_ERROR(arg_count(2, 2, "world x and z in metres, or off"));
+        GAIT_RETURN_IF_ERROR(number(0, &c.a.x, "x"));
+        GAIT_RETURN_IF_ERROR(number(1, &c.a.y, "z"));
+        c.has_a = true;
+      }
     } else if (op == "speed") {
       c.op = ScriptOp::kSpeed;
       GAIT_RETURN_IF_ERROR(arg_count(1, 1, "a speed in m/s"));
@@ -139,7 +148,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text,
     } else {
       return err("unknown command '" + op +
                  "' (expected click, shift-click, click-screen, shift-click-screen, camera, "
-                 "follow, overlay, facing, speed, screenshot or quit)");
+                 "follow, overlay, facing, face, speed, screenshot or quit)");
     }
     out.push_back(std::move(c));
   }

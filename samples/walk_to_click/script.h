@@ -10,6 +10,9 @@
 //   <time_s> follow on|off                 camera follows the character
 //   <time_s> overlay <name>|all on|off
 //   <time_s> facing path|fixed [<deg>]
+//   <time_s> face <x> <z> | face off       keep the chest toward world (x, z)
+//                                          while walking (as holding L does
+//                                          toward the mouse), or stop
 //   <time_s> speed <m/s>
 //   <time_s> screenshot <file.png>
 //   <time_s> quit
@@ -37,6 +40,7 @@ enum class ScriptOp {
   kFollow,       // on
   kOverlay,      // name, on
   kFacing,       // fixed (on), angle (rad)
+  kFace,         // on: face world point a; off: stop
   kSpeed,        // value (m/s)
   kScreenshot,   // name = file
   kQuit,

@@ -138,6 +138,24 @@ TEST(WalkToClickScript, RefusesAnUnknownFacingMode) {
   EXPECT_NE(parse_error("1 facing sideways\n").find("expected path or fixed"), std::string::npos);
 }
 
+TEST(WalkToClickScript, FacesAPointAndStops) {
+  const auto c = parse_ok("1 face 4 -2\n2 face off\n");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].op, ScriptOp::kFace);
+  EXPECT_TRUE(c[0].on);
+  EXPECT_TRUE(c[0].has_a);
+  EXPECT_FLOAT_EQ(c[0].a.x, 4.0f);
+  EXPECT_FLOAT_EQ(c[0].a.y, -2.0f);
+  EXPECT_EQ(c[1].op, ScriptOp::kFace);
+  EXPECT_FALSE(c[1].on);
+}
+
+TEST(WalkToClickScript, RefusesAFaceWithoutAPoint) {
+  EXPECT_NE(parse_error("1 face 4\n").find("face: expected world x and z"), std::string::npos);
+  EXPECT_NE(parse_error("1 face\n").find("face: expected world x and z"), std::string::npos);
+  EXPECT_NE(parse_error("1 face a b\n").find("face: expected x as a number"), std::string::npos);
+}
+
 TEST(WalkToClickScript, RefusesAZeroSpeed) {
   EXPECT_NE(parse_error("1 speed 0\n").find("must be > 0"), std::string::npos);
 }

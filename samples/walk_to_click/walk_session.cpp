@@ -262,6 +262,9 @@ nlohmann::json WalkSession::state_json() const {
   const Controller& c = *controller_;
   j["position"] = xz(c.position());
   j["facing"] = yaw_of(c.root_transform().rotation);
+  j["chest_heading"] = c.chest_heading();
+  j["asked_facing"] = settings_.follower.facing ? nlohmann::json(*settings_.follower.facing)
+                                                : nlohmann::json(nullptr);
   j["state"] = state_name(c.state());
   j["speed"] = c.speed();
   j["quality"] = c.quality();
