@@ -117,6 +117,14 @@ class RootDelta(C.Structure):
     _fields_ = [("translation", Vec2), ("yaw", C.c_float)]
 
 
+class SteeringReport(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("asked_speed", C.c_float),
+                ("asked_turn_rate", C.c_float), ("asked_heading", C.c_float),
+                ("given_speed", C.c_float), ("given_turn_rate", C.c_float),
+                ("given_heading", C.c_float), ("speed_clamped", C.c_int32),
+                ("turn_rate_clamped", C.c_int32), ("heading_clamped", C.c_int32)]
+
+
 class FootEvent(C.Structure):
     _fields_ = [("side", C.c_int), ("type", C.c_int), ("time", C.c_float),
                 ("position", C.c_float * 3), ("speed", C.c_float), ("phase", C.c_int),
@@ -182,6 +190,7 @@ def load_library(path):
         "gait_controller_tick": (C.c_int, [C.c_void_p, P(TickInput), P(Error)]),
         "gait_controller_get_root": (C.c_int, [C.c_void_p, P(Transform), P(Error)]),
         "gait_controller_get_root_delta": (C.c_int, [C.c_void_p, P(RootDelta), P(Error)]),
+        "gait_controller_get_steering": (C.c_int, [C.c_void_p, P(SteeringReport), P(Error)]),
         "gait_controller_get_events": (
             C.c_int, [C.c_void_p, P(FootEvent), C.c_int32, P(C.c_int32), P(Error)]),
         "gait_controller_save_state": (
@@ -335,6 +344,11 @@ def engine_loop(lib, f, asset):
             abs(root.translation[2] - capsule[1]) < 1e-3,
             "the capsule moved by the deltas is where the root is")
     f.check(plants >= 10, "footprints: %d plants in 10 s" % plants)
+    steer = SteeringReport()
+    steer.struct_size = C.sizeof(SteeringReport)
+    f.check(lib.gait_controller_get_steering(c, C.byref(steer), None) == OK, "steering report")
+    f.check(abs(steer.asked_speed - 1.2) < 1e-6 and abs(steer.given_speed - 1.2) < 0.2,
+            "steering: asked %.3f m/s, given %.3f" % (steer.asked_speed, steer.given_speed))
     f.check(lib.gait_controller_load_state(c, blob, len(blob), C.byref(err)) == OK,
             "load_state: " + buf.value.decode())
     replay = []
