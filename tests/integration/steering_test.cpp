@@ -13,6 +13,7 @@
 #include "gait/core/math.h"
 #include "gait/runtime/controller.h"
 #include "gait/runtime/param_index.h"
+#include "walker_fixture.h"
 
 namespace gait {
 namespace {
@@ -254,6 +255,43 @@ TEST_P(Steering, TheReportSaysWhatWasGiven) {
 
 INSTANTIATE_TEST_SUITE_P(Clips, Steering, testing::ValuesIn(test::walking_clips()),
                          test::clip_case_name);
+
+}  // namespace
+}  // namespace gait
+
+namespace gait {
+namespace {
+
+// The twist rewrites the spine's local transforms after sampling; a spine
+// joint that never moves in the source (sampled once, not every tick) must
+// still start from the source's pose each tick instead of winding up.
+TEST(SteeringTwist, AConstantSpineJointDoesNotWindUp) {
+  Result<CycleAnalysis> a = test::analyze_case({"builtin", ""});
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  Cycle cycle = a->cycle;
+  const int spine = cycle.skeleton.find("Spine");
+  ASSERT_NE(spine, kNoJoint);
+  const int j = cycle.joint_count();
+  for (int f = 1; f < cycle.frame_count; ++f)
+    cycle.locals[static_cast<size_t>(f) * j + spine] = cycle.locals[static_cast<size_t>(spine)];
+  const std::shared_ptr<const MotionAsset> asset = test::small_bake(cycle);
+  ASSERT_NE(asset, nullptr);
+  ASSERT_FALSE(asset->spine().empty());
+  Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(asset);
+  ASSERT_TRUE(index.ok()) << index.status().to_string();
+  auto c = std::move(Controller::create(*index).value());
+  const float facing = 0.5f * kPi;
+  double err = 0.0;
+  int n = 0;
+  for (int t = 0; t < 360; ++t) {
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, 0.6f), facing).ok());
+    if (t < 300) continue;
+    err += std::abs(wrap_angle(c->chest_heading() - facing));
+    ++n;
+  }
+  EXPECT_NE(c->upper_body_twist(), 0.0f);
+  EXPECT_LE(err / n, 15.0 * kDeg);
+}
 
 }  // namespace
 }  // namespace gait

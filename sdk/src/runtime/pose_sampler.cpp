@@ -127,12 +127,14 @@ PoseLayout::PoseLayout(const MotionAsset& asset, std::pmr::memory_resource* memo
                             [](const Transform& t) { return t.scale == Vec3(1.0f); });
   // Joints whose local transform is the same (bit for bit) in every frame
   // are sampled once: lerp(a, a, t) does not depend on t. Not the roots
-  // (the pelvis drop lowers them) nor the solved leg joints (IK rewrites
-  // them), whose locals change after sampling.
+  // (the pelvis drop lowers them), the solved leg joints (IK rewrites them)
+  // nor the spine (the upper body's twist rewrites it), whose locals change
+  // after sampling.
   animated_.assign(static_cast<size_t>(cy.joint_count()), 1);
+  const std::span<const int> spine = asset.spine();
   for (int k = 0; k < cy.joint_count(); ++k) {
     if (cy.skeleton.parents[k] == kNoJoint) continue;
-    bool solved = false;
+    bool solved = std::find(spine.begin(), spine.end(), k) != spine.end();
     for (const LegJoints& l : cy.legs.legs) solved |= k == l.upper || k == l.lower || k == l.foot;
     if (solved) continue;
     const Transform& first = cy.frame(0)[k];

@@ -43,8 +43,9 @@ class PoseLayout {
   // so LegWriteJob may refresh them side by side.
   bool legs_independent() const { return legs_independent_; }
   // 0 = the joint's local transform is the same, bit for bit, in every
-  // frame (never a root, which the pelvis drop lowers, nor a solved leg
-  // joint, which IK rewrites).
+  // frame (never a root, which the pelvis drop lowers, a solved leg joint,
+  // which IK rewrites, nor a spine joint, which the upper body's twist
+  // rewrites).
   bool animated(int joint) const { return animated_[static_cast<size_t>(joint)] != 0; }
   std::span<const uint8_t> animated_flags() const { return animated_; }  // per joint, 0 or 1
 
