@@ -39,6 +39,14 @@ class Steering : public testing::TestWithParam<ClipCase> {
     return c.ok() ? std::move(c).value() : nullptr;
   }
   std::shared_ptr<const ParamIndex> index_;
+  // The checks, each on the same default bake of the clip (a default bake
+  // takes about two minutes under ASan: one per clip, not one per check).
+  void HeadingZeroFacesZero();
+  void TheChestFacesTheHeadingAsked();
+  void ChangesOfDirectionSettleQuickly();
+  void AReversalTurnsTheCallersWay();
+  void NeverWalksFasterThanAsked();
+  void TheReportSaysWhatWasGiven();
 };
 
 Vec2 along(float heading, float speed) { return speed * Vec2(std::sin(heading), std::cos(heading)); }
@@ -67,8 +75,7 @@ Turn turn(Controller& c, int ticks, float speed, float to) {
   return r;
 }
 
-TEST_P(Steering, HeadingZeroFacesZero) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::HeadingZeroFacesZero() {
   // The source walks a little askew of its hips (CMU 02_01 by 3.3 degrees):
   // the body's facing, averaged over the last two seconds of a walk
   // straight ahead asked to face 0, is within 1 degree of it.
@@ -87,8 +94,7 @@ TEST_P(Steering, HeadingZeroFacesZero) {
   EXPECT_LE(std::abs(mean), 1.0f * kDeg);
 }
 
-TEST_P(Steering, TheChestFacesTheHeadingAsked) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::TheChestFacesTheHeadingAsked() {
   // Walking along +Z with a fixed facing: the legs face as far as the
   // quality space allows (about 20-60 degrees at these speeds) and the
   // spine turns the chest the rest of the way. Measured: the chest's mean
@@ -121,8 +127,7 @@ TEST_P(Steering, TheChestFacesTheHeadingAsked) {
   }
 }
 
-TEST_P(Steering, ChangesOfDirectionSettleQuickly) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::ChangesOfDirectionSettleQuickly() {
   // At 1.2 m/s, commands given at four points of the cycle, to either side.
   // Before the fast gain (turn_gain 2.5, max_turn_rate 2.5) a 90-degree
   // change took 1.03-1.32 s and a reversal 1.67-2.0 s on these clips.
@@ -149,8 +154,7 @@ TEST_P(Steering, ChangesOfDirectionSettleQuickly) {
   EXPECT_LE(widest, 1.2f);  // a turn radius of at most 0.6 m
 }
 
-TEST_P(Steering, AReversalTurnsTheCallersWay) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::AReversalTurnsTheCallersWay() {
   int lefts = 0, rights = 0;
   for (int k = 0; k < 4; ++k) {
     SCOPED_TRACE("phase " + std::to_string(k));
@@ -186,8 +190,7 @@ TEST_P(Steering, AReversalTurnsTheCallersWay) {
   EXPECT_GT(rights, 0);
 }
 
-TEST_P(Steering, NeverWalksFasterThanAsked) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::NeverWalksFasterThanAsked() {
   const float slowest = index_->slowest_walk();
   std::printf("[ measure ] %s: slowest walk %.2f m/s\n", GetParam().name.c_str(), slowest);
   for (float asked = 0.06f; asked <= 0.6f; asked += 0.03f) {
@@ -211,8 +214,7 @@ TEST_P(Steering, NeverWalksFasterThanAsked) {
   }
 }
 
-TEST_P(Steering, TheReportSaysWhatWasGiven) {
-  GAIT_REQUIRE_CASE_DATA(GetParam());
+void Steering::TheReportSaysWhatWasGiven() {
   std::unique_ptr<Controller> c = make();
   ASSERT_NE(c, nullptr);
   TickReport r;
@@ -251,6 +253,35 @@ TEST_P(Steering, TheReportSaysWhatWasGiven) {
   for (int t = 0; t < 240; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, 1.2f), 0.0f, &r).ok());
   EXPECT_TRUE(r.steering.speed_clamped);
   EXPECT_NEAR(r.steering.given_speed, 0.6f, 0.03f);
+}
+
+TEST_P(Steering, AsAGameAsksForIt) {
+  GAIT_REQUIRE_CASE_DATA(GetParam());
+  ASSERT_NE(index_, nullptr);
+  {
+    SCOPED_TRACE("HeadingZeroFacesZero");
+    HeadingZeroFacesZero();
+  }
+  {
+    SCOPED_TRACE("TheChestFacesTheHeadingAsked");
+    TheChestFacesTheHeadingAsked();
+  }
+  {
+    SCOPED_TRACE("ChangesOfDirectionSettleQuickly");
+    ChangesOfDirectionSettleQuickly();
+  }
+  {
+    SCOPED_TRACE("AReversalTurnsTheCallersWay");
+    AReversalTurnsTheCallersWay();
+  }
+  {
+    SCOPED_TRACE("NeverWalksFasterThanAsked");
+    NeverWalksFasterThanAsked();
+  }
+  {
+    SCOPED_TRACE("TheReportSaysWhatWasGiven");
+    TheReportSaysWhatWasGiven();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Clips, Steering, testing::ValuesIn(test::walking_clips()),
