@@ -539,7 +539,8 @@ typedef struct gait_controller_desc {
   const gait_asset* asset;  /* required; the controller keeps it alive */
   gait_controller_mode mode;
   float max_speed;          /* cap on the desired speed (m/s); 0 = none */
-  float turn_gain;          /* desired turn rate = gain * heading error (1/s; half within 10 degrees); 5 */
+  float turn_gain;          /* desired turn rate = gain * heading error (1/s;
+                             * half of it within 10 degrees of the way); 5 */
   float max_turn_rate;      /* rad/s; 3.2 */
   float smoothing_time;     /* s the parameters take to approach their target; 0.12 */
   float stand_speed;        /* below this desired speed (m/s) it stops; 0.05 */
@@ -710,21 +711,22 @@ GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller,
                                                    gait_turn_side side, gait_error* err);
 
 /* What the last tick gave against what it was asked, so that a game can
- * react. Asked: the speed |velocity| (m/s), the turn rate the heading error
- * asks (turn_gain x error, halved within 10 degrees, before max_turn_rate, rad/s, + left; 0 when not
- * walking), the heading (rad). Given: the ground speed and path turn rate of
- * the parameters in use, and the chest's facing averaged over the cycle
- * (where the legs cannot face the way asked, the spine turns the chest
- * further, up to 45 degrees per spine joint and 90 in all).
- * A clamped flag is 1 when what the controller is heading for falls short
- * of the asked value for good, not because it is still on its way: the
- * speed is capped (max_speed), slower than the slowest walk the asset gives
- * (the character stands) or outside the valid region (tolerance 0.02 m/s +
- * 2 %); the turn rate is over max_turn_rate or outside the valid region
- * (0.05 rad/s); the facing is beyond the valid region and the spine's
- * twist or asked of a standing character (2 degrees). All zero before the first tick, after
- * reset and load_state, and when a far character only gathered the tick's
- * dt (gait_lod.tick_interval). Added in 0.3. */
+ * react. Asked: the speed |velocity| (m/s); the turn rate the heading error
+ * asks (turn_gain x error, halved within 10 degrees, before max_turn_rate;
+ * rad/s, + left; 0 when not walking); the heading (rad). Given: the ground
+ * speed and path turn rate of the parameters in use, and the chest's facing
+ * averaged over the cycle (where the legs cannot face the way asked, the
+ * spine turns the chest further, up to 45 degrees per spine joint and 90 in
+ * all). A clamped flag is 1 when what the controller is heading for falls
+ * short of the asked value for good, not because it is still on its way:
+ * the speed is capped (max_speed), slower than the slowest walk the asset
+ * gives (the character stands) or outside the valid region (tolerance
+ * 0.02 m/s + 2 %); the turn rate is over max_turn_rate or outside the valid
+ * region (0.05 rad/s); the facing is beyond the valid region and the
+ * spine's twist, or asked of a standing character (2 degrees). All zero
+ * before the first tick, after reset and load_state, and when a far
+ * character only gathered the tick's dt (gait_lod.tick_interval). Added in
+ * 0.3. */
 typedef struct gait_steering_report {
   uint32_t struct_size; /* in: 0 or sizeof(gait_steering_report) */
   float asked_speed;

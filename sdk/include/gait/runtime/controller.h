@@ -356,7 +356,8 @@ class Controller {
   // as far as it allows and the spine turns the chest the rest of the way.
   // twist_ is the chest's turn against the hips (rad, + left), shared
   // equally by the spine joints (MotionAsset::spine()), at most
-  // kTwistPerJoint each and kMaxTwist in all.
+  // kTwistPerJoint each and kMaxTwist in all. The bake does not judge it
+  // (it moves no leg); these limits are its only bound.
   static constexpr float kTwistPerJoint = 45.0f * kPi / 180.0f;
   static constexpr float kMaxTwist = 90.0f * kPi / 180.0f;
   static constexpr float kTwistBand = 1.0f * kPi / 180.0f;
