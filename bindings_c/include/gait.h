@@ -704,11 +704,12 @@ typedef enum gait_turn_side {
   GAIT_TURN_SIDE_FORCE_32 = 0x7fffffff
 } gait_turn_side;
 
-/* Kept until changed (gait_controller_reset keeps it too) and saved with
- * the state. Errors: INVALID_ARGUMENT (NULL, not a gait_turn_side: nothing
- * changes). Added in 0.3. */
-GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller,
-                                                   gait_turn_side side, gait_error* err);
+/* `side` is a gait_turn_side (an int32_t, so that any value a caller
+ * passes is well defined). Kept until changed (gait_controller_reset keeps
+ * it too) and saved with the state. Errors: INVALID_ARGUMENT (NULL, not a
+ * gait_turn_side: nothing changes). Added in 0.3. */
+GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller, int32_t side,
+                                                   gait_error* err);
 
 /* What the last tick gave against what it was asked, so that a game can
  * react. Asked: the speed |velocity| (m/s); the turn rate the heading error

@@ -1265,13 +1265,13 @@ GAIT_API gait_result gait_controller_get_root_delta(const gait_controller* contr
   });
 }
 
-GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller,
-                                                   gait_turn_side side, gait_error* err) {
+GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller, int32_t side,
+                                                   gait_error* err) {
   Call call("gait_controller_set_turn_side", err);
   return guarded(call, [&]() -> gait_result {
     GAIT_C_TRY(require(call, controller, "controller"));
     call.logger = &controller->logger;
-    const int32_t v = static_cast<int32_t>(side);
+    const int32_t v = side;
     if (v != GAIT_TURN_SIDE_SHORTER && v != GAIT_TURN_SIDE_LEFT && v != GAIT_TURN_SIDE_RIGHT)
       return call.fail(GAIT_RESULT_INVALID_ARGUMENT,
                        "side is not a gait_turn_side (0 shorter, 1 left, 2 right): " +

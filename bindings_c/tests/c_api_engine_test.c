@@ -562,9 +562,9 @@ static void test_steering(void) {
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
                gait_controller_set_turn_side(NULL, GAIT_TURN_SIDE_LEFT, NULL));
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
-               gait_controller_set_turn_side(c, (gait_turn_side)3, NULL));
+               gait_controller_set_turn_side(c, 3, NULL));
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT,
-               gait_controller_set_turn_side(c, (gait_turn_side)-1, NULL));
+               gait_controller_set_turn_side(c, -1, NULL));
   CHECK_RESULT(GAIT_RESULT_OK, gait_controller_set_turn_side(c, GAIT_TURN_SIDE_RIGHT, NULL));
   memset(&r, 0, sizeof r);
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_controller_get_steering(NULL, &r, NULL));
