@@ -132,6 +132,11 @@ Status Controller::teleport(Vec2 position, float heading) {
   return Status::Ok();
 }
 
+float Controller::slowest_walk() const {
+  // The playback baseline has no quality space and walks at any speed.
+  return settings_.mode == ControllerMode::kPlaybackNoRepair ? 0.0f : index_->slowest_walk();
+}
+
 float Controller::speed() const {
   return params_.stride * params_.cadence * v0_ * (state_ == LocomotionState::kStanding ? 0.0f : 1.0f);
 }
@@ -168,15 +173,6 @@ FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
   const Transform m = fk_model_at(asset_->cycle().legs.leg(s).foot, u);
   return {transform_point(root, m.translation), glm::normalize(root.rotation * m.rotation),
           m.rotation};
-}
-
-const char* turn_side_name(TurnSide s) {
-  switch (s) {
-    case TurnSide::kShorter: return "shorter";
-    case TurnSide::kLeft: return "left";
-    case TurnSide::kRight: return "right";
-  }
-  return "?";
 }
 
 float Controller::turn_error(float travel) const {
@@ -320,11 +316,8 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   float speed = glm::length(velocity);
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
   // Slower than the slowest walk the quality space gives, the character
-  // stands: it never walks faster than asked (the playback baseline has no
-  // quality space and walks at any speed).
-  const float slowest = settings_.mode == ControllerMode::kPlaybackNoRepair ? 0.0f
-                                                                            : index_->slowest_walk();
-  const bool want_stand = speed < std::max(settings_.stand_speed, slowest);
+  // stands: it never walks faster than asked.
+  const bool want_stand = speed < std::max(settings_.stand_speed, slowest_walk());
   if (want_stand) {
     if (state_ == LocomotionState::kWalking) {
       state_ = LocomotionState::kStopping;
@@ -696,8 +689,8 @@ void Controller::pose_body() {
   }
   // A toe held through Departing gives way where it would bring the legs
   // into each other (a sharp turn swings the body over it): its goal slides
-  // toward the animated foot just far enough (12 halvings) to clear them,
-  // or all the way when even that does not.
+  // toward the animated foot just far enough (give_way()) to clear them, and
+  // stays held when even the animated foot would not.
   for (int s = 0; s < kSideCount; ++s) {
     if (!in[s].hold_to_lift || in[s].phase.phase != FootPhase::kDeparting) continue;
     if (legs_clear(fk, rep, radii, s, 0.0f)) continue;
@@ -713,12 +706,7 @@ void Controller::pose_body() {
       trial.goal[s] = goal;
       return legs_clear(fk, trial, radii, s, 0.0f);
     };
-    float lo = 0.0f, hi = 1.0f;
-    for (int i = 0; i < 12; ++i) {
-      const float mid = 0.5f * (lo + hi);
-      (clear_at(mid) ? hi : lo) = mid;
-    }
-    if (clear_at(hi)) rep = trial;
+    if (clear_at(give_way(clear_at))) rep = trial;
   }
   // Lower the body by the pelvis drop and write the solved legs.
   LegWriteJob write;

@@ -244,14 +244,8 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                animated = fk[s].foot.translation + Vec3(0.0f, drop, 0.0f);
     auto outside = [&](float t) { return glm::length(from + (animated - from) * t - hip) > reach; };
     if (!outside(0.0f)) continue;
-    float lo = 0.0f, hi = 1.0f;
-    if (!outside(hi)) {
-      for (int i = 0; i < 12; ++i) {
-        const float mid = 0.5f * (lo + hi);
-        (outside(mid) ? lo : hi) = mid;
-      }
-    }
-    out->goal[s].position = from + (animated - from) * hi;
+    const float t = outside(1.0f) ? 1.0f : give_way([&](float x) { return !outside(x); });
+    out->goal[s].position = from + (animated - from) * t;
   }
   for (int s = 0; s < kSideCount; ++s)
     GAIT_RETURN_IF_ERROR(solve_leg(fk[s], out->goal[s], soft_start, forward, &out->leg[s]));

@@ -148,9 +148,7 @@ FollowCommand PathFollower::command_for(Controller& controller) {
   // Slower than the slowest walk of the controller's quality space, the
   // controller would stand and never arrive: ask for that walk.
   const float speed = glm::length(cmd.velocity);
-  const float slowest = controller.settings().mode == ControllerMode::kPlaybackNoRepair
-                            ? 0.0f
-                            : controller.index().slowest_walk();
+  const float slowest = controller.slowest_walk();
   if (speed > 0.0f && speed < slowest) cmd.velocity *= 1.0001f * slowest / speed;  // not below by round-off
   if (cmd.arrived && has_path()) controller.set_stop_target(points_.back());
   return cmd;

@@ -112,7 +112,6 @@ enum class TurnSide : uint8_t {
   kLeft = 1,   // a change of more than 90 degrees turns left (about +Y) ...
   kRight = 2,  // ... or right; smaller ones always take the shorter way
 };
-const char* turn_side_name(TurnSide s);  // "shorter", "left", "right"
 
 // What the character does against what it was asked, after a tick, so that
 // a game can react (slow down before a corner, say, or stop asking a facing
@@ -277,6 +276,10 @@ class Controller {
   // to come to a stand from now.
   float speed() const;
   float stopping_distance() const;
+  // Below this asked speed (m/s) the character stands rather than walk
+  // faster than asked: ParamIndex::slowest_walk(), 0 for the playback
+  // baseline (no quality space).
+  float slowest_walk() const;
   int joint_count() const { return static_cast<int>(local_.size()); }
   // Where the chest faces (world yaw, rad): its forward direction
   // (MotionAsset::chest_forward()) in the pose; the root's facing for a

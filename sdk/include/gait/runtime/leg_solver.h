@@ -111,6 +111,21 @@ struct FootGoalInput {
   Vec3 air_offset{0.0f};
 };
 
+// How far (t in (0, 1], to 2^-12) a goal slides from where it is held
+// toward the animated foot before ok(t) holds: the smallest such t for an ok
+// that, once it holds, holds for every larger t (1 when none). What a held
+// or carried foot gives way by, in repair_legs() to stay in reach and in the
+// controller to keep the legs apart.
+template <class Ok>
+float give_way(Ok&& ok) {
+  float lo = 0.0f, hi = 1.0f;
+  for (int i = 0; i < 12; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (ok(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 struct LegRepair {
   LegSolve leg[kSideCount];
   FootTarget goal[kSideCount];

@@ -58,7 +58,7 @@ class PathFollower {
   // update() from the controller's state; on arrival the controller is told
   // where the path ends (Controller::set_stop_target), so that its last step
   // lands there. A speed below the controller's slowest walk
-  // (ParamIndex::slowest_walk(), at which it would stand) is raised to it.
+  // (Controller::slowest_walk(), at which it would stand) is raised to it.
   // What step() does before it ticks.
   FollowCommand command_for(Controller& controller);
   // command_for(controller), then controller.tick(dt, ...).
