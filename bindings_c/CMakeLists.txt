@@ -85,7 +85,7 @@ if(GAIT_BUILD_TESTS)
     target_compile_definitions(${target} PRIVATE
       GAIT_C_TEST_TMP="${GAIT_C_TEST_TMP}/${target}"
       GAIT_C_TEST_DATA="${GAIT_C_TEST_DATA}"
-      GAIT_C_FROZEN_ASSET="${PROJECT_SOURCE_DIR}/tests/data/asset_v1_small.gait"
+      GAIT_C_FROZEN_ASSET="${PROJECT_SOURCE_DIR}/tests/data/asset_v2_small.gait"
       GAIT_C_EXPECT_MAJOR=${PROJECT_VERSION_MAJOR}
       GAIT_C_EXPECT_MINOR=${PROJECT_VERSION_MINOR}
       GAIT_C_EXPECT_PATCH=${PROJECT_VERSION_PATCH})

@@ -96,8 +96,10 @@ struct BakeOutput {
 // saying which ranges to widen.
 Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions& options,
                             bool progress);
+// The JSON of `gait bake --json`; `with_samples` adds samples_detail, one
+// entry per sample (params, outcome, reason, quality, terms, measures).
 std::string bake_json(const BakeOutput& bake, const std::vector<std::string>& maps,
-                      int indent = 2);
+                      int indent = 2, bool with_samples = false);
 // Declares the PNG maps <dir>/<name>.png of a bake as outputs (after the
 // folder itself), then stages them.
 Status declare_maps(Outputs& outputs, const std::string& dir, const char* option,

@@ -1,4 +1,4 @@
-// gait bake FILE|--builtin -o OUT.gait [--maps DIR] [--json]
+// gait bake FILE|--builtin -o OUT.gait [--maps DIR] [--json [--json-samples]]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -147,7 +147,30 @@ Result<BakeOutput> run_bake(const CycleAnalysis& analysis, const BakeCliOptions&
   return out;
 }
 
-std::string bake_json(const BakeOutput& b, const std::vector<std::string>& maps, int indent) {
+nlohmann::ordered_json sample_json(const QualitySample& q) {
+  nlohmann::ordered_json e;
+  e["params"] = {q.params.turn, q.params.stride, q.params.facing, q.params.cadence};
+  e["outcome"] = {q.outcome.speed_along, q.outcome.speed_across, q.outcome.turn_rate,
+                  q.outcome.facing_offset};
+  e["reason"] = discard_reason_name(q.reason);
+  e["quality"] = q.quality;
+  nlohmann::ordered_json t;
+  for (int k = 0; k < kQualityTermCount; ++k)
+    t[quality_term_name(static_cast<QualityTerm>(k))] =
+        term_value(q.terms, static_cast<QualityTerm>(k));
+  e["terms"] = t;
+  e["ik_error_m"] = q.ik_error;
+  e["ik_margin_m"] = q.ik_margin;
+  e["planted_drift_m"] = q.planted_drift;
+  e["joint_jump_rad"] = q.joint_jump;
+  e["min_separation_m"] = q.min_separation;
+  e["joint_speed_ratio"] = q.joint_speed_ratio;
+  e["swing_speed_ratio"] = q.swing_speed_ratio;
+  return e;
+}
+
+std::string bake_json(const BakeOutput& b, const std::vector<std::string>& maps, int indent,
+                      bool with_samples) {
   const BakeStats& s = b.result.stats;
   nlohmann::ordered_json j;
   j["samples"] = s.samples;
@@ -166,6 +189,11 @@ std::string bake_json(const BakeOutput& b, const std::vector<std::string>& maps,
                                : nlohmann::json::array();
   j["coverage"] = coverage_json(b.coverage);
   j["maps"] = maps;
+  if (with_samples) {
+    nlohmann::ordered_json all = nlohmann::ordered_json::array();
+    for (const QualitySample& q : b.result.asset->samples()) all.push_back(sample_json(q));
+    j["samples_detail"] = all;
+  }
   return j.dump(indent);
 }
 
@@ -202,11 +230,15 @@ void add_bake(CLI::App& app, int* exit_code) {
   auto out = std::make_shared<std::string>();
   auto maps = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto json_samples = std::make_shared<bool>(false);
   opts->add_to(cmd);
   bopts->add_to(cmd);
   cmd->add_option("-o,--output", *out, "output .gait asset")->required();
   cmd->add_option("--maps", *maps, "folder for the PNG maps of the quality space");
   cmd->add_flag("--json", *json, "print one JSON object");
+  cmd->add_flag("--json-samples", *json_samples,
+                "with --json: every sample's parameters, outcome, reason, quality, terms and "
+                "measures as samples_detail");
   cmd->callback([=] {
     for (const std::string& e : {opts->check(false), bopts->check()})
       if (!e.empty()) {
@@ -243,7 +275,7 @@ void add_bake(CLI::App& app, int* exit_code) {
       return;
     }
     if (*json) {
-      std::cout << bake_json(*b, map_paths) << "\n";
+      std::cout << bake_json(*b, map_paths, 2, *json_samples) << "\n";
       return;
     }
     const BakeStats& s = b->result.stats;

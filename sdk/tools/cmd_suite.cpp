@@ -1,5 +1,7 @@
 // gait suite [FILE|--builtin] [--markdown OUT.md] [--json OUT.json] [--rate HZ]
+//            [--min-quality Q]
 // The automated path-following scenarios, with baselines B0 and B1.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -11,6 +13,27 @@
 namespace gait::cli {
 
 namespace {
+
+// The Gait rows of a suite in three numbers a threshold should lower: pops,
+// stance skate and IK residual (means over the scenarios, and maxima).
+struct SuiteSummary {
+  int scenarios = 0;
+  float pop_sum = 0.0f, pop_max = 0.0f;
+  float stance_skate_sum = 0.0f;
+  float ik_residual_sum = 0.0f, ik_residual_max = 0.0f;
+  void add(const FollowMeasures& m) {
+    ++scenarios;
+    pop_sum += m.pop_ratio;
+    pop_max = std::max(pop_max, m.pop_ratio);
+    stance_skate_sum += m.foot_skate_stance_cm_s;
+    ik_residual_sum += m.ik_max_residual_m;
+    ik_residual_max = std::max(ik_residual_max, m.ik_max_residual_m);
+  }
+  float mean(float sum) const { return scenarios ? sum / scenarios : 0.0f; }
+  float mean_pop() const { return mean(pop_sum); }
+  float mean_stance_skate() const { return mean(stance_skate_sum); }
+  float mean_ik_residual() const { return mean(ik_residual_sum); }
+};
 
 std::string fmt(float v, int digits = 2) {
   char buf[32];
@@ -28,7 +51,10 @@ void add_suite(CLI::App& app, int* exit_code) {
   auto json_out = std::make_shared<std::string>();
   auto randoms = std::make_shared<int>(20);
   auto rate = std::make_shared<float>(60.0f);
+  auto min_quality = std::make_shared<float>(ParamIndexOptions{}.min_quality);
   opts->add_to(cmd);
+  cmd->add_option("--min-quality", *min_quality,
+                  "the controllers' minimum sample quality, [0, 1] (default 0.5)");
   cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
   cmd->add_option("--json", *json_out, "write every measure (JSON) here");
   cmd->add_option("--random", *randoms, "how many random click sequences")
@@ -55,7 +81,9 @@ void add_suite(CLI::App& app, int* exit_code) {
       *exit_code = fail(asset.status());
       return;
     }
-    Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(*asset);
+    ParamIndexOptions io;
+    io.min_quality = *min_quality;
+    Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(*asset, io);
     if (!index.ok()) {
       *exit_code = fail(index.status());
       return;
@@ -68,6 +96,7 @@ void add_suite(CLI::App& app, int* exit_code) {
           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     nlohmann::ordered_json all = nlohmann::json::array();
     int failed = 0;
+    SuiteSummary summary;
     for (const PathSpec& spec : standard_scenarios(*randoms)) {
       nlohmann::ordered_json row;
       row["scenario"] = spec.name;
@@ -85,7 +114,10 @@ void add_suite(CLI::App& app, int* exit_code) {
           return;
         }
         const FollowMeasures& m = r->measures;
-        if (mode == ControllerMode::kGait && !m.arrived) ++failed;
+        if (mode == ControllerMode::kGait) {
+          if (!m.arrived) ++failed;
+          summary.add(m);
+        }
         table << "| " << spec.name << " | " << name << " | " << (m.arrived ? "yes" : "no")
               << " | " << fmt(m.final_error_m) << " | " << fmt(m.foot_skate_cm_s, 1) << " | "
               << fmt(m.foot_skate_stance_cm_s, 1) << " | " << fmt(m.foot_skate_contact_cm_s, 1)
@@ -110,6 +142,12 @@ void add_suite(CLI::App& app, int* exit_code) {
     }
     std::cout << table.str();
     std::cout << failed << " Gait scenarios did not arrive\n";
+    std::cout << "Gait at min quality " << fmt(*min_quality) << " over " << summary.scenarios
+              << " scenarios: pops (x source) mean " << fmt(summary.mean_pop()) << ", max "
+              << fmt(summary.pop_max) << "; stance skate (cm/s) mean "
+              << fmt(summary.mean_stance_skate()) << "; IK residual (mm) mean "
+              << fmt(1000.0f * summary.mean_ik_residual()) << ", max "
+              << fmt(1000.0f * summary.ik_residual_max) << "\n";
   });
 }
 

@@ -23,7 +23,7 @@ for key in ("arrived", "final_error_m", "foot_skate_cm_s", "foot_skate_contact_c
     assert key in report, key
 assert report["nan_count"] == 0
 asset = (out / "asset.gait").read_bytes()
-assert asset[:4] == b"GAIT" and struct.unpack("<I", asset[4:8])[0] == 1
+assert asset[:4] == b"GAIT" and struct.unpack("<I", asset[4:8])[0] == 2
 glb = (out / "motion.glb").read_bytes()
 assert glb[:4] == b"glTF" and struct.unpack("<I", glb[8:12])[0] == len(glb)
 maps = sorted((out / "maps").glob("*.png"))

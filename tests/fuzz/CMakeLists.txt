@@ -40,7 +40,7 @@ target_link_libraries(gait_make_fuzz_seeds PRIVATE gait_offline)
 add_custom_command(
   OUTPUT ${GAIT_FUZZ_SEED_DIR}/controller.gait
   COMMAND gait_make_fuzz_seeds ${GAIT_FUZZ_SEED_DIR} ${PROJECT_SOURCE_DIR} ${GAIT_FUZZ_DATA_DIR}
-  DEPENDS gait_make_fuzz_seeds ${PROJECT_SOURCE_DIR}/tests/data/asset_v1_small.gait
+  DEPENDS gait_make_fuzz_seeds ${PROJECT_SOURCE_DIR}/tests/data/asset_v2_small.gait
   COMMENT "Writing the fuzz seed corpora to ${GAIT_FUZZ_SEED_DIR}")
 add_custom_target(gait_fuzz_seeds ALL DEPENDS ${GAIT_FUZZ_SEED_DIR}/controller.gait)
 

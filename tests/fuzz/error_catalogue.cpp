@@ -583,7 +583,7 @@ struct Layout {
     root = locals + 40 * static_cast<size_t>(frames) * joints;
     phases = root + 12 * (frames + 1);
     settings = phases + 2 * frames;
-    box = settings + 4 * 9;
+    box = settings + 4 * 10;
     sample_count = box + 4 * 13;
     samples = sample_count + 4;
   }
@@ -630,7 +630,7 @@ Section asset_section(const Bytes& frozen) {
   Section s;
   s.title = "Asset file: `read_motion_asset()` / `load_motion_asset()`";
   s.intro =
-      "Base: the frozen file `tests/data/asset_v1_small.gait` (9 joints `hips`, `left_upper`, "
+      "Base: the frozen file `tests/data/asset_v2_small.gait` (9 joints `hips`, `left_upper`, "
       "..., 10 frames, 7 samples; the same content as `tests/unit/asset_file_test.cpp`'s "
       "`make_asset()`), read from memory as `mem.gait`. \"Resealed\" means the header's payload "
       "size and content hash were recomputed after the edit, so that only the payload checks "
@@ -650,8 +650,10 @@ Section asset_section(const Bytes& frozen) {
        [](Bytes& b) { std::memcpy(b.data(), "glTF", 4); });
   edit("tag bytes 1, 2 set to 0x00, 0xff", "AssetFileCorrupt.UnprintableTagIsEscaped", false,
        [](Bytes& b) { b[1] = 0x00, b[2] = 0xff; });
-  edit("version 2", "AssetFileCorrupt.NewerVersionIsUnsupported", false,
-       [](Bytes& b) { put_u32(b, kAssetVersionOffset, 2); });
+  edit("version 3", "AssetFileCorrupt.NewerVersionIsUnsupported", false,
+       [](Bytes& b) { put_u32(b, kAssetVersionOffset, 3); });
+  edit("version 1 (the ungraded quality)", "AssetFileCorrupt.VersionOneIsUnsupportedAndAsksForARebake",
+       false, [](Bytes& b) { put_u32(b, kAssetVersionOffset, 1); });
   edit("version 0", "AssetFileCorrupt.VersionZeroIsCorrupt", false,
        [](Bytes& b) { put_u32(b, kAssetVersionOffset, 0); });
   edit("flags 4", "AssetFileCorrupt.UnknownFlagsAreCorrupt", false,
@@ -735,9 +737,9 @@ Section asset_section(const Bytes& frozen) {
   edit("sample count 8 (7 present), resealed", "AssetFileCorrupt.SampleCountOneTooMany", true,
        [&](Bytes& b) { put_u32(b, l.sample_count, 8); });
   edit("sample 4 reason = 9, resealed", "AssetFileCorrupt.DiscardReasonOutOfRange", true,
-       [&](Bytes& b) { b[l.samples + 53 * 4 + 36] = 9; });
+       [&](Bytes& b) { b[l.samples + 81 * 4 + 36] = 9; });
   edit("sample 6 min_separation = +inf, resealed", "AssetFileCorrupt.NonFiniteSampleMeasure",
-       true, [&](Bytes& b) { put_u32(b, l.samples + 53 * 6 + 49, 0x7f800000u); });
+       true, [&](Bytes& b) { put_u32(b, l.samples + 81 * 6 + 49, 0x7f800000u); });
   edit("3 bytes appended inside the payload, resealed",
        "AssetFileCorrupt.TrailingBytesInsideThePayload", true,
        [](Bytes& b) { b.insert(b.end(), {1, 2, 3}); });
@@ -841,7 +843,7 @@ Section findings_section(const Bytes& frozen) {
   row("settings foot_radius = 1.1e36 (of the leg length); was: infinite IK residual (the run-time "
       "leg clearance pushed the foot to infinity)",
       "FuzzRegressionAsset.AbsurdCapsuleRadius",
-      [&](Bytes& b) { put_f32(b, l.box - 4 * 9 + 4 * 6, 1.1433e36f); });
+      [&](Bytes& b) { put_f32(b, l.box - 4 * 10 + 4 * 6, 1.1433e36f); });
   row("fps = 1.5e20; was: the first tick never returned (libFuzzer timeout in "
       "`advance_path()`)",
       "FuzzRegressionAsset.AbsurdFrameRate", [&](Bytes& b) { put_f32(b, l.fps, 1.4979e20f); });
@@ -925,9 +927,9 @@ Bytes read_file(const std::filesystem::path& p) {
 
 int main() {
   const gait::Bytes frozen = gait::read_file(std::filesystem::path(GAIT_CATALOGUE_SOURCE_DIR) /
-                                             "tests" / "data" / "asset_v1_small.gait");
+                                             "tests" / "data" / "asset_v2_small.gait");
   if (frozen.size() < gait::kAssetHeaderSize) {
-    std::cerr << "error_catalogue: cannot read tests/data/asset_v1_small.gait\n";
+    std::cerr << "error_catalogue: cannot read tests/data/asset_v2_small.gait\n";
     return 1;
   }
   gait::print({gait::bvh_section(), gait::gltf_section(), gait::path_section(),

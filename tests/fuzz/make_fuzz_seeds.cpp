@@ -10,7 +10,7 @@
 //                      the files of gait_fuzz_gltf_files' fixture folder:
 //                      beside, below, through links, outside, encoded
 //   <out>/path_json/   path files of gait follow, good and broken
-//   <out>/asset/       the frozen tests/data/asset_v1_small.gait and small
+//   <out>/asset/       the frozen tests/data/asset_v2_small.gait and small
 //                      bakes (18 samples, 8 fps) of the built-in walker and
 //                      of the shared CMU walk
 //   <out>/controller/  input sequences for the controller harnesses
@@ -463,9 +463,9 @@ int main(int argc, char** argv) {
   // Assets. The controller harnesses drive the one with the most qualifying
   // samples: the CMU walk when the shared data is there, else the built-in
   // walker, else the frozen file.
-  copy_into(source / "tests" / "data" / "asset_v1_small.gait", out / "asset" / "asset_v1_small.gait");
+  copy_into(source / "tests" / "data" / "asset_v2_small.gait", out / "asset" / "asset_v2_small.gait");
   std::shared_ptr<const gait::MotionAsset> drive;
-  std::string drive_name = "asset_v1_small.gait";
+  std::string drive_name = "asset_v2_small.gait";
   int drive_count = 0;
   auto consider = [&](const gait::Result<std::shared_ptr<const gait::MotionAsset>>& a,
                       const std::string& name) {
@@ -500,7 +500,7 @@ int main(int argc, char** argv) {
   if (drive) {
     write_asset(*drive, out / "controller.gait");
   } else {
-    copy_into(source / "tests" / "data" / "asset_v1_small.gait", out / "controller.gait");
+    copy_into(source / "tests" / "data" / "asset_v2_small.gait", out / "controller.gait");
   }
   std::cout << "controller harness asset: " << drive_name << " (" << drive_count
             << " qualifying samples)\n";

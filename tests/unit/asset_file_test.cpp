@@ -1,11 +1,13 @@
 // The `.gait` asset file: bit-exact round trip, the documented layout, file
 // I/O, every kind of hostile input (truncation, flips, wrong tag, newer
 // version, lying counts, bad enums, non-finite floats, trailing bytes), and
-// the frozen version-1 file tests/data/asset_v1_small.gait.
+// the frozen version-2 file tests/data/asset_v2_small.gait, and the refusal
+// of the frozen version-1 file tests/data/asset_v1_small.gait (whose quality
+// is the ungraded one of version 1).
 //
-// The frozen file is regenerated only with GAIT_REGENERATE_FROZEN=1, and
-// only while the format is version 1; a format change that makes it fail is a
-// format change that breaks assets already shipped.
+// The frozen version-2 file is regenerated only with GAIT_REGENERATE_FROZEN=1,
+// and only while the format is version 2; a format change that makes it fail
+// is a format change that breaks assets already shipped.
 #include "gait/runtime/asset_file.h"
 
 #include <gtest/gtest.h>
@@ -36,7 +38,7 @@ constexpr char kSource[] = "mem.gait";
 constexpr int kFrames = 10;
 constexpr int kJoints = 9;
 constexpr uint64_t kTransformBytes = 40;
-constexpr uint64_t kSampleBytes = 53;
+constexpr uint64_t kSampleBytes = 81;
 
 // ---------------------------------------------------------------------------
 // The synthetic asset. It is also the content of the frozen file, so it is
@@ -91,6 +93,7 @@ QualitySettings make_settings() {
   s.foot_radius = 0.04f;
   s.collision_tolerance = 0.001f;
   s.max_pelvis_drop = 0.02f;
+  s.max_timing_ratio = 1.75f;
   return s;
 }
 
@@ -116,6 +119,14 @@ QualitySample make_sample(float turn, float stride, float along, float across, f
   q.planted_drift = drift;
   q.joint_jump = jump;
   q.min_separation = separation;
+  // Distinct values per field, single operations only (see make_cycle()).
+  q.terms = {0.9f, 0.8f, 0.7f, 0.6f};
+  if (reason == DiscardReason::kIk) q.terms.reach = 0.0f;
+  if (reason == DiscardReason::kContinuity) q.terms.continuity = 0.0f;
+  if (reason == DiscardReason::kCollision) q.terms.clearance = 0.0f;
+  q.ik_margin = 0.03f - ik;
+  q.joint_speed_ratio = 1.25f;
+  q.swing_speed_ratio = stride;
   return q;
 }
 
@@ -191,7 +202,7 @@ struct Layout {
     root = locals + kTransformBytes * n * j;
     phases = root + 12 * (n + 1);
     settings = phases + 2 * n;
-    box = settings + 4 * 9;
+    box = settings + 4 * 10;
     sample_count = box + 4 * (4 * 3 + 1);
     samples = sample_count + 4;
     end = samples + kSampleBytes * a.samples().size();
@@ -266,6 +277,7 @@ void expect_same_asset(const MotionAsset& want, const MotionAsset& got) {
   EXPECT_EQ(bits(sa.foot_radius), bits(sb.foot_radius));
   EXPECT_EQ(bits(sa.collision_tolerance), bits(sb.collision_tolerance));
   EXPECT_EQ(bits(sa.max_pelvis_drop), bits(sb.max_pelvis_drop));
+  EXPECT_EQ(bits(sa.max_timing_ratio), bits(sb.max_timing_ratio));
 
   const ParamAxis* xa[] = {&want.box().turn, &want.box().stride, &want.box().facing,
                            &want.box().cadence};
@@ -286,12 +298,16 @@ void expect_same_asset(const MotionAsset& want, const MotionAsset& got) {
                         p.params.cadence,       p.outcome.speed_along,   p.outcome.speed_across,
                         p.outcome.turn_rate,    p.outcome.facing_offset, p.quality,
                         p.ik_error,             p.planted_drift,         p.joint_jump,
-                        p.min_separation};
+                        p.min_separation,       p.terms.reach,           p.terms.continuity,
+                        p.terms.clearance,      p.terms.timing,          p.ik_margin,
+                        p.joint_speed_ratio,    p.swing_speed_ratio};
     const float vq[] = {q.params.turn,          q.params.stride,         q.params.facing,
                         q.params.cadence,       q.outcome.speed_along,   q.outcome.speed_across,
                         q.outcome.turn_rate,    q.outcome.facing_offset, q.quality,
                         q.ik_error,             q.planted_drift,         q.joint_jump,
-                        q.min_separation};
+                        q.min_separation,       q.terms.reach,           q.terms.continuity,
+                        q.terms.clearance,      q.terms.timing,          q.ik_margin,
+                        q.joint_speed_ratio,    q.swing_speed_ratio};
     for (size_t k = 0; k < std::size(vp); ++k)
       EXPECT_EQ(bits(vp[k]), bits(vq[k])) << "sample " << i << " float " << k;
     EXPECT_EQ(p.reason, q.reason) << "sample " << i;
@@ -355,7 +371,7 @@ TEST(AssetFileRoundTrip, HeaderAndLayoutAreAsDocumented) {
   const Layout l(*asset);
   ASSERT_EQ(b.size(), l.end);
   EXPECT_EQ(std::string(b.begin(), b.begin() + 4), "GAIT");
-  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 1u);
+  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 2u);
   EXPECT_EQ(get_u32(b, kAssetFlagsOffset), 0u);
   EXPECT_EQ(get_u64(b, kAssetPayloadSizeOffset), b.size() - kAssetHeaderSize);
   EXPECT_EQ(get_u64(b, kAssetHashOffset),
@@ -372,12 +388,19 @@ TEST(AssetFileRoundTrip, HeaderAndLayoutAreAsDocumented) {
   EXPECT_EQ(get_u32(b, l.root + 12 * kFrames + 4), bits(0.05f * 10.0f));  // root[N].z
   EXPECT_EQ(b[l.phases + 2], static_cast<uint8_t>(FootPhase::kDeparting));           // left
   EXPECT_EQ(b[l.phases + kFrames + 2], static_cast<uint8_t>(FootPhase::kLanding));  // right
-  EXPECT_EQ(get_u32(b, l.settings + 4 * 8), bits(0.02f));  // max_pelvis_drop, the last
+  EXPECT_EQ(get_u32(b, l.settings + 4 * 8), bits(0.02f));  // max_pelvis_drop
+  EXPECT_EQ(get_u32(b, l.settings + 4 * 9), bits(1.75f));  // max_timing_ratio, the last
   EXPECT_EQ(get_u32(b, l.box + 8), 3u);                   // turn count
   EXPECT_EQ(get_u32(b, l.box + 4 * 12), 2u);              // refine_levels
   EXPECT_EQ(get_u32(b, l.sample_count), 7u);
   EXPECT_EQ(b[l.samples + kSampleBytes * 3 + 36], static_cast<uint8_t>(DiscardReason::kCollision));
   EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 49), bits(-0.004f));  // min_separation
+  // The version-2 fields: the terms, then the three measures behind them.
+  EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 53), bits(0.9f));   // terms.reach
+  EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 61), bits(0.0f));   // terms.clearance
+  EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 65), bits(0.6f));   // terms.timing
+  EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 73), bits(1.25f));  // joint_speed_ratio
+  EXPECT_EQ(get_u32(b, l.samples + kSampleBytes * 3 + 77), bits(1.5f));   // swing_speed_ratio
 }
 
 TEST(AssetFileRoundTrip, NoSamplesRoundTrips) {
@@ -528,8 +551,8 @@ TEST(AssetFileIo, LoadRefusesANewerVersion) {
   auto asset = make_asset();
   ASSERT_TRUE(asset);
   Bytes b = serialize_motion_asset(*asset);
-  put_u32(b, kAssetVersionOffset, 2);
-  const fs::path path = test::temp_dir("asset_file") / "v2.gait";
+  put_u32(b, kAssetVersionOffset, 3);
+  const fs::path path = test::temp_dir("asset_file") / "v3.gait";
   write_file_bytes(path, b);
   auto r = load_motion_asset(path.string());
   ASSERT_FALSE(r.ok());
@@ -564,9 +587,25 @@ TEST_F(AssetFileCorrupt, UnprintableTagIsEscaped) {
 }
 
 TEST_F(AssetFileCorrupt, NewerVersionIsUnsupported) {
-  put_u32(bytes_, kAssetVersionOffset, 2);
+  put_u32(bytes_, kAssetVersionOffset, 3);
   expect_rejected(read(bytes_), StatusCode::kUnsupported,
-                  at_byte(4) + "asset version 2 is newer than this Gait (1)");
+                  at_byte(4) + "asset version 3 is newer than this Gait (2)");
+}
+
+TEST_F(AssetFileCorrupt, VersionOneIsUnsupportedAndAsksForARebake) {
+  // Version 1's quality was ungraded: a minimum quality would mean something
+  // else in it, so it is refused rather than read with guessed terms.
+  put_u32(bytes_, kAssetVersionOffset, 1);
+  expect_rejected(read(bytes_), StatusCode::kUnsupported,
+                  at_byte(4) + "asset version 1 holds the ungraded quality");
+  expect_rejected(read(bytes_), StatusCode::kUnsupported, "rebake it with this Gait (version 2)");
+}
+
+TEST_F(AssetFileCorrupt, QualityTermOutsideTheUnitRangeIsRejected) {
+  // terms.timing of sample 2: 1.5 is finite but not a term.
+  put_u32(bytes_, layout().samples + kSampleBytes * 2 + 65, bits(1.5f));
+  reseal(bytes_);
+  expect_rejected(read(bytes_), StatusCode::kCorrupt, "quality term outside [0, 1]");
 }
 
 TEST_F(AssetFileCorrupt, VersionZeroIsCorrupt) {
@@ -577,7 +616,7 @@ TEST_F(AssetFileCorrupt, VersionZeroIsCorrupt) {
 TEST_F(AssetFileCorrupt, UnknownFlagsAreCorrupt) {
   put_u32(bytes_, kAssetFlagsOffset, 4);
   expect_rejected(read(bytes_), StatusCode::kCorrupt,
-                  at_byte(8) + "flags 0x0000000000000004 are not defined in version 1");
+                  at_byte(8) + "flags 0x0000000000000004 are not defined in version 2");
 }
 
 TEST_F(AssetFileCorrupt, HashMismatch) {
@@ -619,7 +658,9 @@ TEST_F(AssetFileCorrupt, EveryHeaderBitFlipIsRejected) {
       auto r = read(b);
       ASSERT_FALSE(r.ok()) << "accepted a flip of bit " << bit << " of header byte " << at;
       const uint32_t version = get_u32(b, kAssetVersionOffset);
-      const bool newer = at >= kAssetVersionOffset && at < kAssetFlagsOffset && version > 1;
+      // Newer versions, and version 1, are unsupported rather than corrupt.
+      const bool newer = at >= kAssetVersionOffset && at < kAssetFlagsOffset &&
+                         (version > kAssetVersion || version == 1);
       EXPECT_EQ(r.status().code(), newer ? StatusCode::kUnsupported : StatusCode::kCorrupt)
           << "byte " << at << " bit " << bit << ": " << r.status().to_string();
     }
@@ -837,7 +878,7 @@ TEST_F(AssetFileCorrupt, SampleCountOneTooMany) {
   put_u32(bytes_, l.sample_count, static_cast<uint32_t>(asset_->samples().size() + 1));
   reseal(bytes_);
   expect_rejected(read(bytes_), StatusCode::kCorrupt,
-                  at_byte(l.sample_count) + "sample count 8 is more than the 371 bytes left");
+                  at_byte(l.sample_count) + "sample count 8 is more than the 567 bytes left");
 }
 
 TEST_F(AssetFileCorrupt, DiscardReasonOutOfRange) {
@@ -876,17 +917,18 @@ TEST_F(AssetFileCorrupt, SamplesCutShortFailTheCountCheck) {
 }
 
 // ---------------------------------------------------------------------------
-// The frozen version-1 file.
+// The frozen files.
 
-fs::path frozen_path() {
-  return fs::path(GAIT_SOURCE_DIR) / "tests" / "data" / "asset_v1_small.gait";
+fs::path frozen_path(int version) {
+  return fs::path(GAIT_SOURCE_DIR) / "tests" / "data" /
+         ("asset_v" + std::to_string(version) + "_small.gait");
 }
 
-TEST(AssetFileFrozen, V1SmallLoadsWithExpectedContents) {
-  const fs::path path = frozen_path();
+TEST(AssetFileFrozen, V2SmallLoadsWithExpectedContents) {
+  const fs::path path = frozen_path(2);
   if (const char* env = std::getenv("GAIT_REGENERATE_FROZEN"); env && std::string(env) == "1") {
-    // A v2 writer must add asset_v2_small.gait, never overwrite the v1 file.
-    ASSERT_EQ(kAssetVersion, 1u) << "refusing to regenerate the version-1 frozen file";
+    // A version-3 writer must add asset_v3_small.gait, never overwrite this file.
+    ASSERT_EQ(kAssetVersion, 2u) << "refusing to regenerate the version-2 frozen file";
     auto asset = make_asset();
     ASSERT_TRUE(asset);
     fs::create_directories(path.parent_path());
@@ -896,7 +938,7 @@ TEST(AssetFileFrozen, V1SmallLoadsWithExpectedContents) {
   }
   ASSERT_TRUE(fs::exists(path)) << path << " is missing";
   const Bytes b = read_file_bytes(path);
-  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 1u);
+  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 2u);
 
   auto r = load_motion_asset(path.string());
   ASSERT_TRUE(r.ok()) << r.status().to_string();
@@ -913,12 +955,16 @@ TEST(AssetFileFrozen, V1SmallLoadsWithExpectedContents) {
   EXPECT_EQ(a.cycle().phase(Side::kRight, 0), FootPhase::kFlying);
   EXPECT_EQ(a.cycle().phase(Side::kLeft, 7), FootPhase::kLanding);
   EXPECT_EQ(a.settings().max_pelvis_drop, 0.02f);
+  EXPECT_EQ(a.settings().max_timing_ratio, 1.75f);
   EXPECT_EQ(a.box().turn.count, 3);
   EXPECT_EQ(a.box().refine_levels, 2);
   ASSERT_EQ(a.samples().size(), 7u);
   EXPECT_EQ(a.samples()[3].reason, DiscardReason::kCollision);
   EXPECT_EQ(a.samples()[3].min_separation, -0.004f);
+  EXPECT_EQ(a.samples()[3].terms.clearance, 0.0f);
+  EXPECT_EQ(a.samples()[0].terms.timing, 0.6f);
   EXPECT_EQ(a.samples()[6].params.stride, 1.0f);
+  EXPECT_EQ(a.samples()[6].swing_speed_ratio, 1.0f);
   EXPECT_EQ(a.valid_sample_count(), 3);
   // And every field, bit for bit, against the builder that wrote it.
   auto want = make_asset();
@@ -926,14 +972,29 @@ TEST(AssetFileFrozen, V1SmallLoadsWithExpectedContents) {
   expect_same_asset(*want, a);
 }
 
-TEST(AssetFileFrozen, CurrentWriterReproducesTheV1Bytes) {
-  if (kAssetVersion != 1) GTEST_SKIP() << "the writer has moved on to version " << kAssetVersion;
-  const Bytes frozen = read_file_bytes(frozen_path());
-  ASSERT_FALSE(frozen.empty()) << frozen_path() << " is missing";
+TEST(AssetFileFrozen, CurrentWriterReproducesTheV2Bytes) {
+  if (kAssetVersion != 2) GTEST_SKIP() << "the writer has moved on to version " << kAssetVersion;
+  const Bytes frozen = read_file_bytes(frozen_path(2));
+  ASSERT_FALSE(frozen.empty()) << frozen_path(2) << " is missing";
   auto asset = make_asset();
   ASSERT_TRUE(asset);
   EXPECT_EQ(serialize_motion_asset(*asset), frozen)
-      << "the version-1 layout changed; bump kAssetVersion and keep reading version 1";
+      << "the version-2 layout changed; bump kAssetVersion and add a frozen file";
+}
+
+TEST(AssetFileFrozen, V1SmallIsRefusedAskingForARebake) {
+  // An asset shipped with version 1: its header is intact, and the loader
+  // says what to do with it instead of calling it corrupt.
+  const fs::path path = frozen_path(1);
+  ASSERT_TRUE(fs::exists(path)) << path << " is missing";
+  EXPECT_EQ(get_u32(read_file_bytes(path), kAssetVersionOffset), 1u);
+  auto r = load_motion_asset(path.string());
+  ASSERT_FALSE(r.ok()) << "a version-1 asset loaded";
+  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported) << r.status().to_string();
+  EXPECT_NE(r.status().message().find("asset_v1_small.gait: byte 4: asset version 1"),
+            std::string::npos)
+      << r.status().message();
+  EXPECT_NE(r.status().message().find("rebake"), std::string::npos) << r.status().message();
 }
 
 }  // namespace

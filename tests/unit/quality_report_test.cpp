@@ -245,6 +245,41 @@ TEST(QualityReportCoverage, MarkdownAndJson) {
   EXPECT_NEAR(j["neutral_speed"]["min_mps"].get<float>(), 0.48f, 1e-5f);
 }
 
+TEST(QualityReportCoverage, TheCurveFallsWithTheMinimumQuality) {
+  // Valid samples have quality 0.9 (stride 0.5), 0.6 (stride 1) and 0.3
+  // (stride 1.5), 18 of each among the 315 grid samples.
+  const ParamBox b = small_box();
+  const auto samples = grid_samples(b);
+  const Coverage c = compute_coverage(b, samples, kCycleSeconds, 1.2f);
+  ASSERT_EQ(c.by_quality.size(), std::size(kCoverageQualities));
+  const QualityCoverage& half = c.by_quality[0];
+  const QualityCoverage& most = c.by_quality[1];
+  EXPECT_EQ(half.min_quality, 0.5f);
+  EXPECT_EQ(half.samples, 36);
+  EXPECT_FLOAT_EQ(half.valid_fraction, 36.0f / 315.0f);
+  EXPECT_EQ(most.min_quality, 0.7f);
+  EXPECT_EQ(most.samples, 18);
+  EXPECT_EQ(c.by_quality[2].samples, 18);  // 0.8
+  EXPECT_EQ(c.by_quality[4].samples, 0);   // 0.95
+  EXPECT_FALSE(c.by_quality[4].speed.any);
+  // Straight walking: strides 0.5 and 1 at 0.5, only 0.5 at 0.7, so the
+  // fastest walk is slower.
+  ASSERT_TRUE(half.speed.any && most.speed.any);
+  EXPECT_LT(most.speed.max_mps, half.speed.max_mps);
+  for (size_t i = 1; i < c.by_quality.size(); ++i)
+    EXPECT_LE(c.by_quality[i].valid_fraction, c.by_quality[i - 1].valid_fraction) << i;
+
+  const nlohmann::json j = coverage_json(c);
+  ASSERT_EQ(j["by_quality"].size(), std::size(kCoverageQualities));
+  EXPECT_NEAR(j["by_quality"][0]["min_quality"].get<float>(), 0.5f, 1e-6f);
+  EXPECT_NEAR(j["by_quality"][0]["valid_fraction"].get<float>(), 36.0f / 315.0f, 1e-6f);
+  ASSERT_EQ(j["by_quality"][1]["speed_range_mps"].size(), 2u);
+  EXPECT_TRUE(j["by_quality"][4]["speed_range_mps"].empty());
+  EXPECT_TRUE(j["terms"].contains("timing"));
+  const std::string md = coverage_table_markdown(c);
+  EXPECT_NE(md.find("| 0.70 | 5.7 % |"), std::string::npos) << md;
+}
+
 TEST(QualityReportMaps, FourSlicesWithCellsWhereTheySay) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);

@@ -29,7 +29,7 @@ using Bytes = std::vector<uint8_t>;
 
 Bytes frozen_bytes() {
   std::ifstream in(std::filesystem::path(GAIT_SOURCE_DIR) / "tests" / "data" /
-                       "asset_v1_small.gait",
+                       "asset_v2_small.gait",
                    std::ios::binary);
   return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
@@ -282,7 +282,7 @@ TEST(FuzzRegressionAsset, TinyFrameRate) {
 // cast. create() now requires max_substep in [0.001, 1] s and max_tick
 // <= 10 s, so a tick is bounded work.
 TEST(FuzzRegressionController, TimingSettingsThatMakeATickUnboundedAreRefused) {
-  auto asset = read_motion_asset(frozen_bytes(), "asset_v1_small.gait");
+  auto asset = read_motion_asset(frozen_bytes(), "asset_v2_small.gait");
   ASSERT_TRUE(asset.ok()) << asset.status().to_string();
   auto index = ParamIndex::build(*asset);
   ASSERT_TRUE(index.ok()) << index.status().to_string();

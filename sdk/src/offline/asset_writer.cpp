@@ -83,7 +83,7 @@ void write_payload(const MotionAsset& asset, ByteWriter& w) {
   const QualitySettings& s = asset.settings();
   for (float v : {s.max_ik_error, s.max_planted_drift, s.soft_ik_start, s.max_joint_jump,
                   s.thigh_radius, s.shin_radius, s.foot_radius, s.collision_tolerance,
-                  s.max_pelvis_drop})
+                  s.max_pelvis_drop, s.max_timing_ratio})
     w.f32(v);
 
   const ParamBox& box = asset.box();
@@ -111,6 +111,9 @@ void write_payload(const MotionAsset& asset, ByteWriter& w) {
     w.f32(q.planted_drift);
     w.f32(q.joint_jump);
     w.f32(q.min_separation);
+    for (float v : {q.terms.reach, q.terms.continuity, q.terms.clearance, q.terms.timing,
+                    q.ik_margin, q.joint_speed_ratio, q.swing_speed_ratio})
+      w.f32(v);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "canvas.h"
 #include "gait/runtime/envelope.h"
+#include "gait/runtime/param_index.h"
 
 namespace gait {
 
@@ -134,15 +135,49 @@ Coverage compute_coverage(const ParamBox& box, std::span<const QualitySample> sa
     if (reason_in_range(s.reason)) ++c.discarded[static_cast<int>(s.reason)];
   }
   c.valid_fraction = c.samples > 0 ? static_cast<float>(c.valid) / c.samples : 0.0f;
+  const EnvelopeTolerances tolerances =
+      envelope_tolerances(box, cycle_seconds, neutral_speed, ParamIndexOptions{});
   {
-    const MotionRange straight =
-        speed_range(samples, 0.0f,
-                    envelope_tolerances(box, cycle_seconds, neutral_speed, ParamIndexOptions{}),
-                    0.0f);
+    const MotionRange straight = speed_range(samples, 0.0f, tolerances, 0.0f);
     c.neutral_speed = {0.0f, straight.min, straight.max, straight.sample_count > 0};
   }
+  const bool whole_grid =
+      box_is_sane(box) && static_cast<int64_t>(samples.size()) >= grid_count64(box);
+  // The coverage curve, and the terms over the grid (or every sample).
+  {
+    const std::span<const QualitySample> base =
+        whole_grid ? samples.first(static_cast<size_t>(box.grid_count())) : samples;
+    for (float q : kCoverageQualities) {
+      QualityCoverage qc;
+      qc.min_quality = q;
+      for (const QualitySample& s : samples) qc.samples += qualifies(s, q);
+      int in_base = 0;
+      for (const QualitySample& s : base) in_base += qualifies(s, q);
+      qc.valid_fraction = base.empty() ? 0.0f : static_cast<float>(in_base) / base.size();
+      const MotionRange r = speed_range(samples, q, tolerances, 0.0f);
+      qc.speed = {0.0f, r.min, r.max, r.sample_count > 0};
+      c.by_quality.push_back(qc);
+    }
+    int valid = 0;
+    for (const QualitySample& s : base) {
+      for (int t = 0; t < kQualityTermCount; ++t)
+        c.mean_term[t] += term_value(s.terms, static_cast<QualityTerm>(t));
+      if (!s.valid()) continue;
+      ++valid;
+      int lowest = 0;
+      for (int t = 1; t < kQualityTermCount; ++t)
+        if (term_value(s.terms, static_cast<QualityTerm>(t)) <
+            term_value(s.terms, static_cast<QualityTerm>(lowest)))
+          lowest = t;
+      c.limiting_share[lowest] += 1.0f;
+    }
+    for (int t = 0; t < kQualityTermCount; ++t) {
+      if (!base.empty()) c.mean_term[t] /= static_cast<float>(base.size());
+      if (valid > 0) c.limiting_share[t] /= static_cast<float>(valid);
+    }
+  }
 
-  if (!box_is_sane(box) || static_cast<int64_t>(samples.size()) < grid_count64(box)) return c;
+  if (!whole_grid) return c;
 
   // Per-axis valid fractions over the grid.
   const int grid = box.grid_count();
@@ -243,6 +278,19 @@ std::string coverage_table_markdown(const Coverage& c) {
   for (int r = 1; r < kDiscardReasonCount; ++r)
     o << "| discarded: " << kReasonText[r] << " | " << c.discarded[r] << " |\n";
   o << "| straight walking, valid speed (m/s) | " << speed_cell(c.neutral_speed) << " |\n";
+  if (!c.by_quality.empty()) {
+    o << "\n**Coverage by minimum quality** (share of the grid that qualifies; straight-walk "
+         "speed range)\n\n";
+    o << "| min quality | valid | straight walking (m/s) |\n|---:|---:|---|\n";
+    for (const QualityCoverage& q : c.by_quality)
+      o << "| " << fmt("%.2f", q.min_quality) << " | " << percent(q.valid_fraction) << " | "
+        << speed_cell(q.speed) << " |\n";
+    o << "\n**Quality terms** (mean over the grid; share of valid samples each one limits)\n\n";
+    o << "| term | mean | limits |\n|---|---:|---:|\n";
+    for (int t = 0; t < kQualityTermCount; ++t)
+      o << "| " << quality_term_name(static_cast<QualityTerm>(t)) << " | "
+        << fmt("%.3f", c.mean_term[t]) << " | " << percent(c.limiting_share[t]) << " |\n";
+  }
 
   const AxisCoverage& turn = c.per_axis[0];
   if (!c.speed_by_turn_rate.empty()) {
@@ -310,6 +358,22 @@ nlohmann::json coverage_json(const Coverage& c) {
   for (const SpeedRange& r : c.speed_by_facing) by_facing.push_back(range(r, "facing_rad"));
   j["speed_by_facing"] = by_facing;
   j["neutral_speed"] = range(c.neutral_speed, "turn_rate_rad_s");
+  json curve = json::array();
+  for (const QualityCoverage& q : c.by_quality) {
+    json e;
+    e["min_quality"] = q.min_quality;
+    e["valid_fraction"] = q.valid_fraction;
+    e["speed_range_mps"] = q.speed.any ? json::array({q.speed.min_mps, q.speed.max_mps})
+                                       : json::array();
+    e["samples"] = q.samples;
+    curve.push_back(e);
+  }
+  j["by_quality"] = curve;
+  json terms = json::object();
+  for (int t = 0; t < kQualityTermCount; ++t)
+    terms[quality_term_name(static_cast<QualityTerm>(t))] = {
+        {"mean", c.mean_term[t]}, {"limiting_share", c.limiting_share[t]}};
+  j["terms"] = terms;
   return j;
 }
 

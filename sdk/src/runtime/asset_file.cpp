@@ -21,7 +21,7 @@ namespace {
 constexpr uint64_t kTransformBytes = 10 * 4;
 constexpr uint64_t kRootFrameBytes = 3 * 4;
 constexpr uint64_t kMinJointBytes = 4 + 1 + 4 + kTransformBytes;  // name len, 1 char, parent, rest
-constexpr uint64_t kSampleBytes = 4 * 4 + 4 * 4 + 4 + 1 + 4 * 4;  // 53
+constexpr uint64_t kSampleBytes = 4 * 4 + 4 * 4 + 4 + 1 + 4 * 4 + 4 * 4 + 3 * 4;  // 81
 
 uint32_t load_u32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 |
@@ -82,6 +82,14 @@ Result<uint64_t> check_header(std::span<const uint8_t> head, uint64_t file_size,
                       ": asset version " + std::to_string(version) +
                       " is newer than this Gait (" + std::to_string(kAssetVersion) +
                       "); rebake the asset or update Gait"};
+  if (version < kAssetVersion)
+    return Status{StatusCode::kUnsupported,
+                  source + ": byte " + std::to_string(kAssetVersionOffset) +
+                      ": asset version " + std::to_string(version) +
+                      " holds the ungraded quality of an older Gait (no quality terms; a "
+                      "minimum quality would select other samples than it says); rebake it "
+                      "with this Gait (version " +
+                      std::to_string(kAssetVersion) + ")"};
   const uint32_t flags = load_u32(head.data() + kAssetFlagsOffset);
   if (flags != 0)
     return corrupt(source, kAssetFlagsOffset,
@@ -318,7 +326,8 @@ Status read_settings(PayloadReader& r, QualitySettings* s) {
                           {&s->shin_radius, "shin_radius"},
                           {&s->foot_radius, "foot_radius"},
                           {&s->collision_tolerance, "collision_tolerance"},
-                          {&s->max_pelvis_drop, "max_pelvis_drop"}};
+                          {&s->max_pelvis_drop, "max_pelvis_drop"},
+                          {&s->max_timing_ratio, "max_timing_ratio"}};
   for (const Field& f : fields)
     GAIT_RETURN_IF_ERROR(r.f32(f.value, [&] { return std::string("settings ") + f.name; }));
   return Status::Ok();
@@ -378,6 +387,13 @@ Status read_samples(PayloadReader& r, std::vector<QualitySample>* samples) {
     GAIT_RETURN_IF_ERROR(r.f32(&q.planted_drift, label("planted_drift")));
     GAIT_RETURN_IF_ERROR(r.f32(&q.joint_jump, label("joint_jump")));
     GAIT_RETURN_IF_ERROR(r.f32(&q.min_separation, label("min_separation")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.terms.reach, label("terms.reach")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.terms.continuity, label("terms.continuity")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.terms.clearance, label("terms.clearance")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.terms.timing, label("terms.timing")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.ik_margin, label("ik_margin")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.joint_speed_ratio, label("joint_speed_ratio")));
+    GAIT_RETURN_IF_ERROR(r.f32(&q.swing_speed_ratio, label("swing_speed_ratio")));
   }
   return Status::Ok();
 }

@@ -7,6 +7,7 @@
 
 #include "gait/core/fk.h"
 #include "gait/runtime/capsule.h"
+#include "quality_terms.h"
 
 namespace gait {
 namespace {
@@ -14,11 +15,14 @@ namespace {
 Status validate_settings(const QualitySettings& s) {
   const float v[] = {s.max_ik_error, s.max_planted_drift, s.soft_ik_start,
                      s.max_joint_jump, s.thigh_radius, s.shin_radius,
-                     s.foot_radius, s.collision_tolerance, s.max_pelvis_drop};
+                     s.foot_radius, s.collision_tolerance, s.max_pelvis_drop,
+                     s.max_timing_ratio};
   for (float x : v)
     if (!std::isfinite(x) || x < 0.0f)
       return {StatusCode::kInvalidArgument,
               "quality settings must be finite and non-negative"};
+  if (!(s.max_timing_ratio > 1.0f) || s.max_timing_ratio > 100.0f)
+    return {StatusCode::kOutOfRange, "max_timing_ratio must be in (1, 100]"};
   if (s.soft_ik_start <= 0.5f || s.soft_ik_start > 1.0f)
     return {StatusCode::kOutOfRange, "soft_ik_start must be in (0.5, 1]"};
   // Radii are fractions of the leg length (a foot radius of 1e36 would
@@ -214,6 +218,8 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::prepare(Cycle cycle,
     g.shin_radius *= k_scale;
     g.foot_radius *= k_scale;
   }
+  // Last: the source's own measures need everything above.
+  a->reference_ = measure_reference(*a);
   return std::shared_ptr<const MotionAsset>(std::move(a));
 }
 
@@ -238,14 +244,19 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
   for (size_t i = 0; i < samples.size(); ++i) {
     const QualitySample& q = samples[i];
     const float v[] = {q.outcome.speed_along, q.outcome.speed_across, q.outcome.turn_rate,
-                       q.outcome.facing_offset, q.quality, q.ik_error};
+                       q.outcome.facing_offset, q.quality, q.ik_error, q.ik_margin,
+                       q.joint_speed_ratio, q.swing_speed_ratio};
     bool finite = q.params.is_finite();
     for (float x : v) finite = finite && std::isfinite(x);
-    if (!finite || q.quality < 0.0f || q.quality > 1.0f ||
-        static_cast<int>(q.reason) >= kDiscardReasonCount)
+    const QualityTerms& t = q.terms;
+    bool in_unit = q.quality >= 0.0f && q.quality <= 1.0f;
+    for (float x : {t.reach, t.continuity, t.clearance, t.timing})
+      in_unit = in_unit && x >= 0.0f && x <= 1.0f;
+    if (!finite || !in_unit || static_cast<int>(q.reason) >= kDiscardReasonCount)
       return Status{StatusCode::kInvalidArgument,
                     "quality sample " + std::to_string(i) +
-                        " has non-finite values, a quality outside [0, 1] or an unknown reason"};
+                        " has non-finite values, a quality or quality term outside [0, 1] or "
+                        "an unknown reason"};
     valid += q.valid();
   }
   Result<std::shared_ptr<const MotionAsset>> prepared =

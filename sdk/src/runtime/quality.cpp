@@ -7,6 +7,7 @@
 #include "gait/runtime/capsule.h"
 #include "gait/runtime/leg_solver.h"
 #include "gait/runtime/motion_asset.h"
+#include "quality_terms.h"
 
 namespace gait {
 
@@ -101,12 +102,15 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
   if (!p.is_finite() || p.stride < 0.0f || !(p.cadence > 0.0f)) {
     q.reason = DiscardReason::kIk;
     q.ik_error = 1e9f;
+    grade_failed(&q);
     return q;
   }
   // Frames 0..4N-1 of the simulation are cycle frames -N..3N-1: the cycle
   // before (for locks of feet planted at the start), the two measured
   // cycles, and one after (for locks predicted during Landing).
   thread_local std::vector<Transform> roots;
+  thread_local std::vector<LegFrame> measured;  // the 2N measured frames, for the terms
+  measured.clear();
   roots.resize(static_cast<size_t>(4 * n));
   PathState path;
   for (int k = 0; k < 4 * n; ++k) {
@@ -160,6 +164,7 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
     if (!repair_legs(fk, in, set.soft_ik_start, max_drop, forward, &rep).ok()) {
       q.reason = DiscardReason::kIk;
       q.ik_error = 1e9f;
+      grade_failed(&q);
       return q;
     }
     for (int s = 0; s < kSideCount; ++s) {
@@ -169,6 +174,7 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
       cur.ankle[s] = sol.ankle;
       cur.tip[s] = sol.tip;
       cur.lock[s] = in[s].lock.position;
+      cur.goal[s] = rep.goal[s].position;
       cur.phase[s] = in[s].phase.phase;
       cur.residual[s] = sol.residual;
       if (k >= n) {
@@ -182,6 +188,7 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
     if (k >= n) {
       excess = std::max(excess, frame_excess(a, prev, cur));
       min_sep = std::min(min_sep, min_leg_separation(a, cur));
+      measured.push_back(cur);
       if (trace) trace->frames.push_back(cur);
     }
     prev = cur;
@@ -196,7 +203,7 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
     q.reason = DiscardReason::kCollision;
   else if (excess > set.max_joint_jump)
     q.reason = DiscardReason::kContinuity;
-  q.quality = q.valid() ? 1.0f / (1.0f + ik_error / std::max(set.max_ik_error, 1e-9f)) : 0.0f;
+  grade_sample(a.quality_reference(), set, measure_frames(a, measured, p.cadence), &q);
   return q;
 }
 

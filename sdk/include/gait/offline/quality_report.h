@@ -45,6 +45,22 @@ struct SpeedRange {
   bool any = false;
 };
 
+// One point of the coverage curve: the samples that qualify at
+// `min_quality` (valid, quality >= it; ParamIndex's rule).
+struct QualityCoverage {
+  float min_quality = 0.0f;
+  int samples = 0;             // qualifying samples, grid and refinement
+  // Qualifying grid samples over grid samples (the share of the box's
+  // volume); over all samples when the samples do not hold the whole grid.
+  float valid_fraction = 0.0f;
+  // The straight-walk speed range of the qualifying samples, as the
+  // run-time envelope defines it (speed_range() at turn rate 0).
+  SpeedRange speed;
+};
+
+// The thresholds of the coverage curve.
+inline constexpr float kCoverageQualities[] = {0.5f, 0.7f, 0.8f, 0.9f, 0.95f};
+
 struct Coverage {
   int samples = 0;             // all samples, grid and refinement
   int valid = 0;               // of `samples`
@@ -70,6 +86,13 @@ struct Coverage {
   // sample, ground speed, facing and turn rate within the box's
   // tolerances), grid or not. key = 0 (the turn rate).
   SpeedRange neutral_speed;
+  // The coverage curve: at each of kCoverageQualities, what a ParamIndex of
+  // that min_quality would hold.
+  std::vector<QualityCoverage> by_quality;
+  // Mean of each term (QualityTerm order) over the grid samples, and the
+  // share of valid grid samples whose lowest term it is (ties to the first).
+  float mean_term[kQualityTermCount] = {};
+  float limiting_share[kQualityTermCount] = {};
 };
 
 // Never fails: counts what it is given (zero counts for no samples). A

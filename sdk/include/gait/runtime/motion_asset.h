@@ -122,6 +122,9 @@ class MotionAsset {
   float source_segment_turn(Side s, int segment) const {
     return source_turn_[static_cast<int>(s)][segment];
   }
+  // What the source cycle itself measures, the 1 of every quality term
+  // (derived from the cycle and settings, not stored).
+  const QualityReference& quality_reference() const { return reference_; }
 
   // Exposed for the bake, which needs the geometry before any sample exists.
   static Result<std::shared_ptr<const MotionAsset>> prepare(Cycle cycle,
@@ -144,6 +147,7 @@ class MotionAsset {
   Vec3 chest_forward_{0.0f, 0.0f, 1.0f};
   int valid_count_ = 0;
   float source_turn_[kSideCount][3] = {};
+  QualityReference reference_;
 };
 
 }  // namespace gait
