@@ -223,7 +223,10 @@ typedef struct gait_param_box {
  * OUT_OF_RANGE. */
 typedef struct gait_index_options {
   /* The paper's controllable quality: samples below it are never used, nor
-   * are discarded ones. (0, 1]; 0 = the default 0.5. */
+   * are discarded ones. (0, 1]; 0 = the default: every valid sample. A
+   * sample's quality is the lowest of its graded terms (gait_sample), 1 at
+   * the source cycle and 0 at a failure edge: 0.5 keeps the samples at
+   * least halfway from every edge, 0.9 the ones close to the source. */
   float min_quality;
   /* Nearest samples considered per query, 1..64; 0 = the default 16. */
   int32_t neighbours;

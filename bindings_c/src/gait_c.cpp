@@ -344,7 +344,7 @@ gait_result index_options(const Call& call, const gait_index_options& in, const 
                            num(in.min_quality));
     if (!(in.min_quality > 0.0f && in.min_quality <= 1.0f))
       return call.fail(GAIT_RESULT_OUT_OF_RANGE, std::string(field) +
-                                                     ".min_quality must be in (0, 1] (0 = 0.5), got " +
+                                                     ".min_quality must be in (0, 1] (0 = every valid sample), got " +
                                                      num(in.min_quality));
     o.min_quality = in.min_quality;
   }

@@ -69,7 +69,7 @@ static void test_bake_walker(void) {
   CHECK(fabsf(info.cycle_duration - (float)info.frame_count / info.fps) < 1e-4f);
   CHECK(fabsf(info.neutral_speed - info.cycle_length / info.cycle_duration) < 1e-4f);
   /* Defaults filled in. */
-  CHECK(info.index.min_quality == 0.5f && info.index.neighbours == 16 &&
+  CHECK(info.index.min_quality == 0.0f && info.index.neighbours == 16 &&
         info.index.quality_weight == 0.25f && info.index.stride_weight == 1.5f);
   /* Progress: reported, never backwards, finishing at the total. */
   CHECK(prog.calls > 0);
@@ -147,8 +147,8 @@ static void test_save_and_load(void) {
       gait_asset_destroy(a);
       a = NULL;
     }
-    /* 1e-6 admits every valid sample. */
-    d.index.min_quality = 1e-6f;
+    /* The default (0) admits every valid sample. */
+    d.index.min_quality = 0.0f;
     CHECK_RESULT(GAIT_RESULT_OK, gait_asset_load(&d, &a, &e.err));
     if (a) {
       memset(&info, 0, sizeof info);
@@ -189,7 +189,9 @@ static void test_save_and_load(void) {
     bytes[0] = 'G';
     bytes[4] = 99; /* version 99, little-endian */
     EXPECT_LOAD_FAILURE(GAIT_RESULT_UNSUPPORTED, &d, "newer version");
-    bytes[4] = 1;
+    bytes[4] = 1; /* version 1: ungraded quality, refused with a request to rebake */
+    EXPECT_LOAD_FAILURE(GAIT_RESULT_UNSUPPORTED, &d, "version 1");
+    bytes[4] = 2;
     /* The same bad bytes as a file. */
     tmp_path(bad, sizeof bad, "corrupt.gait");
     bytes[size / 2] ^= 0x5A;
@@ -230,7 +232,7 @@ static void test_save_and_load(void) {
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(NULL, &a, NULL));
   CHECK_RESULT(GAIT_RESULT_INVALID_ARGUMENT, gait_asset_load(&d, NULL, NULL));
 
-  /* The frozen version-1 file of the format tests still loads. */
+  /* The frozen version-2 file of the format tests loads. */
   memset(&d, 0, sizeof d);
   d.path = GAIT_C_FROZEN_ASSET;
   CHECK_RESULT(GAIT_RESULT_OK, gait_asset_load(&d, &a, &e.err));

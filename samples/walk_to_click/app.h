@@ -35,7 +35,7 @@ struct Overlays {
 
 struct AppOptions {
   LoadRequest load;             // the first character
-  float min_quality = 0.5f;
+  float min_quality = 0.0f;     // every valid sample (ParamIndexOptions' default)
   float speed = 1.2f;           // m/s, the follower's cruise (maximum) speed
   std::optional<float> facing;  // rad; fixed facing, or along the path
   float time_scale = 1.0f;

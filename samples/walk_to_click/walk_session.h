@@ -87,7 +87,7 @@ struct Footprint {
 };
 
 struct SessionSettings {
-  float min_quality = 0.5f;
+  float min_quality = 0.0f;  // every valid sample (ParamIndexOptions' default)
   PathFollowerSettings follower;  // speed = the maximum speed, facing mode
 };
 

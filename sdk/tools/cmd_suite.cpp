@@ -54,7 +54,8 @@ void add_suite(CLI::App& app, int* exit_code) {
   auto min_quality = std::make_shared<float>(ParamIndexOptions{}.min_quality);
   opts->add_to(cmd);
   cmd->add_option("--min-quality", *min_quality,
-                  "the controllers' minimum sample quality, [0, 1] (default 0.5)");
+                  "the controllers' minimum sample quality, [0, 1] (default 0: every valid "
+                  "sample)");
   cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
   cmd->add_option("--json", *json_out, "write every measure (JSON) here");
   cmd->add_option("--random", *randoms, "how many random click sequences")

@@ -125,7 +125,9 @@ TEST(Envelope, ErrorsAndEmptyAnswers) {
 TEST(Envelope, CheckMotionFindsTheIndexsNearestSample) {
   const auto asset = small_walker_asset();
   ASSERT_TRUE(asset);
-  const auto index = index_of(asset, 0.5f);
+  // Every valid sample (the default), so that the source walk's own sample
+  // is there to be found whatever the quality of its neighbours.
+  const auto index = index_of(asset, ParamIndexOptions{}.min_quality);
   ASSERT_TRUE(index);
   const Envelope env(index);
   const Cycle& c = asset->cycle();

@@ -34,8 +34,12 @@ namespace gait {
 
 struct ParamIndexOptions {
   // The paper's controllable quality: samples below it are left out, as are
-  // discarded (invalid) samples whatever their quality. [0, 1].
-  float min_quality = 0.5f;
+  // discarded (invalid) samples whatever their quality. [0, 1]; the default
+  // 0 keeps every valid sample. Each 0.1 of it is a real trade of coverage
+  // for quality (the graded terms of quality.h; the coverage curve of
+  // docs/quality-space.md): 0.5 keeps the samples at least halfway from
+  // every failure edge, 0.9 only the ones close to the source cycle.
+  float min_quality = 0.0f;
   // Neighbours considered per query (1..ParamIndex::kMaxNeighbours).
   int k = 16;
   // The choice among the k: normalized distance + quality_weight * (1 - q)
