@@ -665,7 +665,9 @@ TEST(ParamIndexBuildTest, NoQualifyingSampleSaysHowManyWereValid) {
   for (int i = 0; i < 4; ++i) s.push_back(make_sample({0.1f * i, 0.0f, 0.0f, 0.0f}, 0.0f, false));
   s.push_back(make_sample({1.0f, 0.0f, 0.0f, 0.0f}, 0.3f));
   s.push_back(make_sample({1.2f, 0.0f, 0.0f, 0.0f}, 0.4f));
-  const auto r = ParamIndex::build(make_asset(s));
+  ParamIndexOptions o;
+  o.min_quality = 0.5f;
+  const auto r = ParamIndex::build(make_asset(s), o);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
   const std::string& msg = r.status().message();
@@ -690,12 +692,14 @@ TEST(ParamIndexBuildTest, KeepsTheAssetAndMapsPointsToSamples) {
   EXPECT_EQ(&index->asset(), asset.get());
   EXPECT_EQ(index->asset_ptr(), asset);
   int qualifying = 0;
-  for (const QualitySample& s : asset->samples()) qualifying += s.valid() && s.quality >= 0.5f;
+  const float min_quality = ParamIndexOptions{}.min_quality;
+  for (const QualitySample& s : asset->samples())
+    qualifying += s.valid() && s.quality >= min_quality;
   ASSERT_EQ(index->size(), qualifying);
   for (int i = 0; i < index->size(); ++i) {
     const QualitySample& s = asset->samples()[index->sample_of(i)];
     EXPECT_TRUE(s.valid());
-    EXPECT_GE(s.quality, 0.5f);
+    EXPECT_GE(s.quality, min_quality);
     if (i > 0) {
       EXPECT_LT(index->sample_of(i - 1), index->sample_of(i));
     }

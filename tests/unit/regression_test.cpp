@@ -163,7 +163,7 @@ TEST(FuzzRegressionAsset, RootTrajectoryFarAway) {
 size_t box_offset(const Bytes& b) {
   const uint32_t frames = get_u32(b, local_offset(b, 0, 0) - 4);
   // root frames, phases, settings
-  return root_offset(b, 0) + 12 * (frames + 1) + 2 * frames + 4 * 9;
+  return root_offset(b, 0) + 12 * (frames + 1) + 2 * frames + 4 * 10;
 }
 
 // Finding 6 (gait_fuzz_asset: "bad ik residual after create", inf). The
@@ -173,7 +173,7 @@ size_t box_offset(const Bytes& b) {
 // most 0.5 of the leg, and a push is at most 10 cm a pass.
 TEST(FuzzRegressionAsset, AbsurdCapsuleRadius) {
   Bytes b = frozen_bytes();
-  put_f32(b, box_offset(b) - 4 * 9 + 4 * 6, 1.1433e36f);  // settings foot_radius
+  put_f32(b, box_offset(b) - 4 * 10 + 4 * 6, 1.1433e36f);  // settings foot_radius
   reseal(b);
   expect_rejected(b, "capsule radii must be at most 0.5 (of the leg length)");
 }
