@@ -232,7 +232,7 @@ typedef struct gait_index_options {
   int32_t neighbours;
   /* Among them the lowest distance + quality_weight * (1 - quality)
    * + stride_weight * |stride - 1| wins.
-   * 0 = the default 0.25; a negative value means exactly 0. */
+   * 0 = the default 0.225; a negative value means exactly 0. */
   float quality_weight;
   /* Preference for the source's own stride (speed from cadence rather than
    * from stretched steps, whose gap the feet must close at toe-off).

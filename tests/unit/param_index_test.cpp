@@ -159,7 +159,7 @@ int sample_chosen(std::shared_ptr<const MotionAsset> asset, const ParamIndexOpti
 TEST(ParamIndexTest, TreeEqualsBruteForceAndReferenceOver1000Queries) {
   const auto asset = make_asset(random_samples(4000, 7));
   ASSERT_NE(asset, nullptr);
-  const ParamIndexOptions options;  // k = 16, quality 0.25, stride 1.5, min_quality 0.5
+  const ParamIndexOptions options;  // k = 16, quality 0.225, stride 1.5, min_quality 0
   const auto index = build_or_die(asset, options);
   ASSERT_NE(index, nullptr);
   int different_from_nearest = 0;
@@ -310,12 +310,12 @@ TEST(ParamIndexTest, QualityTermBreaksTiesTowardHigherQuality) {
   const ParamMatch a = pick(0.6f, 0.9f);
   EXPECT_EQ(a.sample, 1);
   EXPECT_NEAR(a.distance, 0.4f, 1e-5f);
-  EXPECT_NEAR(a.score, 0.4f + 0.25f * (1.0f - 0.9f), 1e-5f);
+  EXPECT_NEAR(a.score, 0.4f + ParamIndexOptions{}.quality_weight * (1.0f - 0.9f), 1e-5f);
   EXPECT_EQ(pick(0.9f, 0.6f).sample, 0);  // not the index order
 }
 
 TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
-  // Nearer sample 0 (0.2 units, q 0.5: score 0.325) against farther sample 1
+  // Nearer sample 0 (0.2 units, q 0.5: score 0.3125) against farther sample 1
   // (0.25 units, q 1: score 0.25).
   const auto asset = make_asset({make_sample({1.05f, 0.0f, 0.0f, 0.0f}, 0.5f),
                                  make_sample({0.9375f, 0.0f, 0.0f, 0.0f}, 1.0f)});

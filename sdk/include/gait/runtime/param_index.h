@@ -44,8 +44,14 @@ struct ParamIndexOptions {
   int k = 16;
   // The choice among the k: normalized distance + quality_weight * (1 - q)
   // + stride_weight * |stride - 1|, lowest wins. Finite and >= 0; both 0 =
-  // the plain nearest neighbour.
-  float quality_weight = 0.25f;
+  // the plain nearest neighbour. The graded quality spans [0, 1] (the
+  // ungraded one lay in [0.5, 1]), so a weight pulls harder toward the source
+  // walk than it did. 0.225 is measured on the path suite of the four shared
+  // clips: from 0.2375 up the built-in walker circles a close click
+  // (clicks_seed_20) on gentle high-quality turns instead of turning onto it;
+  // at 0.1875 and below CMU 16_15 picks deformations whose IK fails in more
+  // than 2 % of the ticks of its straight walk and 90-degree corner.
+  float quality_weight = 0.225f;
   // Preference for the source's own stride length: a stride s != 1 makes
   // the animated foot slide by (s - 1) strides under the planted one during
   // stance, a gap the foot repair must close when the foot lifts (skate),
