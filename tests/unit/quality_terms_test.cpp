@@ -53,17 +53,18 @@ TEST(QualityTerms, TheSourceCycleScoresOneOnEveryTerm) {
 
 TEST(QualityTerms, CadenceAwayFromOneLowersTheQuality) {
   // The same deformation played faster or slower: the legs turn at c times
-  // the source's speeds, so the timing term is 1 - |ln c| / ln(max ratio)
-  // and the quality falls on both sides of 1.
+  // the source's speeds, so the timing term is 1 - w^5 of the share
+  // w = |ln c| / ln(max ratio) of the way to its edge, and the quality falls
+  // on both sides of 1.
   ASSERT_TRUE(walker());
   const float max_ratio = walker()->settings().max_timing_ratio;
   float last_fast = 1.0f, last_slow = 1.0f;
-  for (float step : {0.1f, 0.25f, 0.4f}) {
+  for (float step : {0.1f, 0.25f, 0.4f, 0.8f}) {
     for (float c : {1.0f + step, 1.0f / (1.0f + step)}) {
       const QualitySample q = evaluate_quality(*walker(), DeformParams{0.0f, 1.0f, 0.0f, c});
       ASSERT_TRUE(q.valid()) << "cadence " << c;
-      EXPECT_NEAR(q.terms.timing, 1.0f - std::abs(std::log(c)) / std::log(max_ratio), 2e-3f)
-          << "cadence " << c;
+      const float w = std::abs(std::log(c)) / std::log(max_ratio);
+      EXPECT_NEAR(q.terms.timing, 1.0f - std::pow(w, 5.0f), 2e-3f) << "cadence " << c;
       EXPECT_LE(q.quality, q.terms.timing + 1e-6f) << "cadence " << c;
       float& last = c > 1.0f ? last_fast : last_slow;
       EXPECT_LT(q.quality, last) << "cadence " << c << ": quality does not fall";
@@ -86,13 +87,14 @@ TEST(QualityTerms, TimingIsZeroAtTheMaxRatio) {
 }
 
 TEST(QualityTerms, ValidSamplesSpreadInsteadOfSittingAtOne) {
-  // A sweep around the source walk, at the source cadence and near it.
+  // A sweep over the default box's cadences and the strides and turns the
+  // walker walks.
   ASSERT_TRUE(walker());
   std::vector<float> valid;
   for (float turn : {-0.5f, -0.25f, 0.0f, 0.25f, 0.5f})
     for (float stride : {0.5f, 0.7f, 0.9f, 1.0f})
       for (float facing : {-0.2f, 0.0f, 0.2f})
-        for (float cadence : {0.8f, 1.0f, 1.2f}) {
+        for (float cadence : {0.6f, 0.8f, 1.0f, 1.2f, 1.6f}) {
           const QualitySample q =
               evaluate_quality(*walker(), DeformParams{turn, stride, facing, cadence});
           ASSERT_GE(q.quality, 0.0f);
@@ -147,7 +149,8 @@ TEST(QualityTerms, EachDiscardIsTheZeroOfItsTerm) {
 TEST(QualityTerms, ReachFallsAsTheStrideGrowsTowardItsEdge) {
   ASSERT_TRUE(walker());
   float last = 2.0f;
-  for (float stride : {1.0f, 1.05f, 1.1f}) {
+  // (From 1: the term is flat at the source, 1 - w^5.)
+  for (float stride : {1.0f, 1.1f, 1.2f}) {
     const QualitySample q = evaluate_quality(*walker(), DeformParams{0.0f, stride, 0.0f, 1.0f});
     EXPECT_LT(q.terms.reach, last) << "stride " << stride;
     EXPECT_LE(q.quality, q.terms.reach) << "stride " << stride;

@@ -17,8 +17,23 @@ constexpr float kMarginFloor = 0.02f;
 // way (the source scores below 1 there, which says it is near failing).
 constexpr float kReferenceShare = 0.75f;
 
-// 1 at `ref`, 0 at `edge`, linear between and clamped beyond: the shape of
-// every term. `ref` must lie on the good side of `edge`.
+// The shape of every term: 1 - w^5, where w is the share of the way from
+// the source's measure (w = 0) to the discard edge (w = 1). Flat at the
+// source, where a small departure from the best the clip does is not seen,
+// and steep near the edge: a term is 0.99 at 40 % of the way, 0.9 at 63 %,
+// 0.5 at 87 %. (A linear term, 1 - w, scored 90 % of the valid samples
+// below 0.5, since most of the valid region lies near some edge, and left a
+// threshold of 0.9 only the few samples next to the source.)
+constexpr float kTermExponent = 5.0f;
+
+float shaped(float linear) {
+  const float w = 1.0f - std::clamp(linear, 0.0f, 1.0f);
+  return 1.0f - std::pow(w, kTermExponent);
+}
+
+// 1 at `ref`, 0 at `edge`, linear between and clamped beyond: the share of
+// the way left (1 - w of shaped()). `ref` must lie on the good side of
+// `edge`.
 float falling(float x, float ref, float edge) {
   const float span = ref - edge;
   if (!(std::abs(span) > 1e-9f) || !std::isfinite(x)) return 0.0f;
@@ -136,16 +151,16 @@ void grade_sample(const QualityReference& ref, const QualitySettings& set,
   const float drift = falling(q->planted_drift,
                               std::min(ref.planted_drift, kReferenceShare * set.max_planted_drift),
                               set.max_planted_drift);
-  t.reach = std::min({margin, ik, drift});
+  t.reach = shaped(std::min({margin, ik, drift}));
   // Continuity and clearance: against the source's, to their discard edge.
-  t.continuity = falling(q->joint_jump,
-                         std::min(ref.joint_jump, kReferenceShare * set.max_joint_jump),
-                         set.max_joint_jump);
+  t.continuity = shaped(falling(q->joint_jump,
+                                std::min(ref.joint_jump, kReferenceShare * set.max_joint_jump),
+                                set.max_joint_jump));
   const float sep_edge = -set.collision_tolerance;
-  t.clearance = falling(q->min_separation, std::max(ref.min_separation, sep_edge + 1e-3f),
-                        sep_edge);
-  t.timing = std::min(timing_of(q->joint_speed_ratio, set.max_timing_ratio),
-                      timing_of(q->swing_speed_ratio, set.max_timing_ratio));
+  t.clearance = shaped(falling(q->min_separation,
+                               std::max(ref.min_separation, sep_edge + 1e-3f), sep_edge));
+  t.timing = shaped(std::min(timing_of(q->joint_speed_ratio, set.max_timing_ratio),
+                             timing_of(q->swing_speed_ratio, set.max_timing_ratio)));
   switch (q->reason) {
     case DiscardReason::kIk: t.reach = 0.0f; break;
     case DiscardReason::kContinuity: t.continuity = 0.0f; break;

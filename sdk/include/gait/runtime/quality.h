@@ -54,8 +54,10 @@ struct QualitySettings {
 
 // The graded terms of a sample (docs/quality-space.md), each in [0, 1]: 1
 // where the repaired motion is as good as the source cycle's own (measured by
-// the same simulation at p = (0, 1, 0, 1)), falling linearly to 0 at the edge
-// where the sample fails. Computed for discarded samples too.
+// the same simulation at p = (0, 1, 0, 1)), falling to 0 at the edge where
+// the sample fails as 1 - w^5 of the share w of the way from the source's
+// measure to that edge: 0.99 at 40 % of the way, 0.9 at 63 %, 0.5 at 87 %.
+// Computed for discarded samples too.
 struct QualityTerms {
   // The IK margin: the smallest distance of a leg from full extension toward
   // its goal (QualitySample::ik_margin) against the source's, and the IK
@@ -69,9 +71,9 @@ struct QualityTerms {
   // (min_separation) against the source's, 0 at -collision_tolerance (the
   // collision discard).
   float clearance = 0.0f;
-  // 1 - |ln r| / ln(max_timing_ratio) for the speed ratio r farthest from 1:
-  // joint_speed_ratio and swing_speed_ratio. Cadence scales every speed, so
-  // this is the term cadence changes.
+  // The share w is |ln r| / ln(max_timing_ratio) for the speed ratio r
+  // farthest from 1 of joint_speed_ratio and swing_speed_ratio. Cadence
+  // scales every speed, so this is the term cadence changes.
   float timing = 0.0f;
 
   // The lowest term: the sample's quality when it is valid.
