@@ -70,7 +70,7 @@ static void test_bake_walker(void) {
   CHECK(fabsf(info.neutral_speed - info.cycle_length / info.cycle_duration) < 1e-4f);
   /* Defaults filled in. */
   CHECK(info.index.min_quality == 0.0f && info.index.neighbours == 16 &&
-        info.index.quality_weight == 0.225f && info.index.stride_weight == 1.5f);
+        info.index.quality_weight == 0.25f && info.index.stride_weight == 1.5f);
   /* Progress: reported, never backwards, finishing at the total. */
   CHECK(prog.calls > 0);
   CHECK(!prog.went_back);

@@ -51,11 +51,16 @@ Cycle make_cycle() {
   return c;
 }
 
+// `quality` also sets the IK error the tie-break weighs: e = m (1 - q) / q
+// of the IK discard threshold m, so that e / (e + m) = 1 - q (the ungraded
+// quality 1 / (1 + e / m) was q).
 QualitySample make_sample(Outcome o, float quality, bool valid = true) {
   QualitySample q;
   q.outcome = o;
   q.quality = quality;
   q.reason = valid ? DiscardReason::kNone : DiscardReason::kIk;
+  const float m = QualitySettings{}.max_ik_error;
+  q.ik_error = quality > 0.0f ? m * (1.0f - quality) / quality : 10.0f * m;
   return q;
 }
 
@@ -117,8 +122,9 @@ std::vector<Reference> reference_nearest(const MotionAsset& asset, const ParamIn
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!samples[i].valid() || samples[i].quality < o.min_quality) continue;
     const double d = reference_distance(q, samples[i].outcome, o);
+    const double e = samples[i].ik_error, m = asset.settings().max_ik_error;
     all.push_back({static_cast<int>(i), d,
-                   d + o.quality_weight * (1.0 - samples[i].quality) +
+                   d + o.quality_weight * (e / (e + m)) +
                        o.stride_weight * std::abs(samples[i].params.stride - 1.0)});
   }
   std::sort(all.begin(), all.end(), [](const Reference& a, const Reference& b) {
@@ -159,7 +165,7 @@ int sample_chosen(std::shared_ptr<const MotionAsset> asset, const ParamIndexOpti
 TEST(ParamIndexTest, TreeEqualsBruteForceAndReferenceOver1000Queries) {
   const auto asset = make_asset(random_samples(4000, 7));
   ASSERT_NE(asset, nullptr);
-  const ParamIndexOptions options;  // k = 16, quality 0.225, stride 1.5, min_quality 0
+  const ParamIndexOptions options;  // k = 16, quality 0.25, stride 1.5, min_quality 0
   const auto index = build_or_die(asset, options);
   ASSERT_NE(index, nullptr);
   int different_from_nearest = 0;
@@ -296,7 +302,7 @@ TEST(ParamIndexTest, InvalidSamplesAreNeverReturned) {
   }
 }
 
-TEST(ParamIndexTest, QualityTermBreaksTiesTowardHigherQuality) {
+TEST(ParamIndexTest, IkTermBreaksTiesTowardTheSmallerIkError) {
   // Two samples 0.1 m/s either side of the query (0.4 units each).
   auto pick = [](float q_slow, float q_fast) {
     const auto asset = make_asset({make_sample({0.9f, 0.0f, 0.0f, 0.0f}, q_slow),
@@ -314,7 +320,7 @@ TEST(ParamIndexTest, QualityTermBreaksTiesTowardHigherQuality) {
   EXPECT_EQ(pick(0.9f, 0.6f).sample, 0);  // not the index order
 }
 
-TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
+TEST(ParamIndexTest, IkTermChoosesOnlyAmongTheK) {
   // Nearer sample 0 (0.2 units, q 0.5: score 0.3125) against farther sample 1
   // (0.25 units, q 1: score 0.25).
   const auto asset = make_asset({make_sample({1.05f, 0.0f, 0.0f, 0.0f}, 0.5f),
@@ -328,6 +334,22 @@ TEST(ParamIndexTest, QualityTermChoosesOnlyAmongTheK) {
   ParamIndexOptions no_weight;
   no_weight.quality_weight = 0.0f;
   EXPECT_EQ(sample_chosen(asset, no_weight, q), 0);
+}
+
+TEST(ParamIndexTest, GradedQualityIsTheThresholdNotTheTieBreak) {
+  // Nearer sample 0 (0.2 units, quality 0.2) against farther sample 1 (0.25
+  // units, quality 1), neither with an IK error: the nearer wins; a min
+  // quality above 0.2 leaves only sample 1.
+  std::vector<QualitySample> samples = {make_sample({1.05f, 0.0f, 0.0f, 0.0f}, 0.2f),
+                                        make_sample({0.9375f, 0.0f, 0.0f, 0.0f}, 1.0f)};
+  samples[0].ik_error = 0.0f;
+  const auto asset = make_asset(samples);
+  ASSERT_NE(asset, nullptr);
+  const ParamQuery q{{1.0f, 0.0f, 0.0f, 0.0f}};
+  EXPECT_EQ(sample_chosen(asset, {}, q), 0);
+  ParamIndexOptions strict;
+  strict.min_quality = 0.5f;
+  EXPECT_EQ(sample_chosen(asset, strict, q), 1);
 }
 
 // Two samples that do the same (same outcome, same quality): the one with

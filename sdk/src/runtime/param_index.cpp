@@ -232,6 +232,21 @@ size_t ParamIndex::memory_size() const {
          static_cast<size_t>(tree_->index.usedMemory());
 }
 
+namespace {
+
+// The tie-break's pull away from repair: e / (e + max_ik_error) of the IK
+// error e the sample's feet miss their goals by, 0 for a sample whose IK
+// reaches every goal. Not the graded quality: that is the threshold, which
+// decides the samples there are to choose from, while among near neighbours
+// the one whose feet the repair must stretch least is the cleaner choice,
+// whatever its distance from the other edges.
+float ik_share(const QualitySample& s, float max_ik_error) {
+  const float e = std::isfinite(s.ik_error) ? std::max(s.ik_error, 0.0f) : max_ik_error;
+  return e > 0.0f ? e / (e + std::max(max_ik_error, 1e-9f)) : 0.0f;
+}
+
+}  // namespace
+
 Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     std::shared_ptr<const MotionAsset> asset, const ParamIndexOptions& options) {
   if (!asset) return Status{StatusCode::kInvalidArgument, "ParamIndex::build: the asset is null"};
@@ -259,6 +274,7 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
                       " valid, none of them with quality >= min_quality " +
                       std::to_string(options.min_quality)};
   const size_t n = p->ids_.size();
+  const float max_ik_error = p->asset_->settings().max_ik_error;
   p->points_.resize(n * 4);
   p->preference_.resize(n);
   p->facing_lo_ = std::numeric_limits<float>::max();
@@ -269,7 +285,7 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     p->key_of(s.outcome, key);
     p->facing_lo_ = std::min(p->facing_lo_, key[3]);
     p->facing_hi_ = std::max(p->facing_hi_, key[3]);
-    p->preference_[i] = options.quality_weight * (1.0f - s.quality) +
+    p->preference_[i] = options.quality_weight * ik_share(s, max_ik_error) +
                         options.stride_weight * std::fabs(s.params.stride - 1.0f);
   }
   p->fingerprint_ = fingerprint_of(cycle, p->ids_, p->points_, p->preference_);

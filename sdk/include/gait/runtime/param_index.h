@@ -37,21 +37,18 @@ struct ParamIndexOptions {
   // discarded (invalid) samples whatever their quality. [0, 1]; the default
   // 0 keeps every valid sample. Each 0.1 of it is a real trade of coverage
   // for quality (the graded terms of quality.h; the coverage curve of
-  // docs/quality-space.md): 0.5 keeps the samples at least halfway from
-  // every failure edge, 0.9 only the ones close to the source cycle.
+  // docs/quality-space.md): 0.5 keeps the samples up to 87 % of the way
+  // from the source to every failure edge, 0.9 up to 63 %.
   float min_quality = 0.0f;
   // Neighbours considered per query (1..ParamIndex::kMaxNeighbours).
   int k = 16;
-  // The choice among the k: normalized distance + quality_weight * (1 - q)
-  // + stride_weight * |stride - 1|, lowest wins. Finite and >= 0; both 0 =
-  // the plain nearest neighbour. The graded quality spans [0, 1] (the
-  // ungraded one lay in [0.5, 1]), so a weight pulls harder toward the source
-  // walk than it did. 0.225 is measured on the path suite of the four shared
-  // clips: from 0.2375 up the built-in walker circles a close click
-  // (clicks_seed_20) on gentle high-quality turns instead of turning onto it;
-  // at 0.1875 and below CMU 16_15 picks deformations whose IK fails in more
-  // than 2 % of the ticks of its straight walk and 90-degree corner.
-  float quality_weight = 0.225f;
+  // The choice among the k: normalized distance + quality_weight * e / (e +
+  // max_ik_error) + stride_weight * |stride - 1|, lowest wins, where e is
+  // the sample's IK error (QualitySample::ik_error; the share is 0 where its
+  // IK reaches every goal). Finite and >= 0; both 0 = the plain nearest
+  // neighbour. The graded quality is min_quality's: it decides which
+  // samples there are to choose from, not which of the nearest wins.
+  float quality_weight = 0.25f;
   // Preference for the source's own stride length: a stride s != 1 makes
   // the animated foot slide by (s - 1) strides under the planted one during
   // stance, a gap the foot repair must close when the foot lifts (skate),
