@@ -71,13 +71,15 @@ struct LoadedSource {
 // error, if any, is returned for the caller to print.
 Result<LoadedSource> load_source(const SourceOptions& options);
 
-// The parameter box of `gait bake` and `gait demo` (degrees on the command line).
+// The parameter box of `gait bake` and `gait demo` (degrees on the command
+// line); the defaults are ParamBox's.
 struct BakeCliOptions {
   std::vector<float> turn{-180.0f, 180.0f};
-  std::vector<float> stride{0.0f, 2.5f};
+  std::vector<float> stride{ParamBox{}.stride.min, ParamBox{}.stride.max};
   std::vector<float> facing{-180.0f, 180.0f};
-  std::vector<float> cadence{0.6f, 1.6f};
-  std::vector<int> grid{25, 26, 19, 6};
+  std::vector<float> cadence{ParamBox{}.cadence.min, ParamBox{}.cadence.max};
+  std::vector<int> grid{ParamBox{}.turn.count, ParamBox{}.stride.count, ParamBox{}.facing.count,
+                        ParamBox{}.cadence.count};
   int refine = 1;
   int threads = 0;
   CLI::App* app = nullptr;

@@ -91,7 +91,7 @@ void add_follow(CLI::App& app, int* exit_code) {
   auto path = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
   auto exp = std::make_shared<std::string>();
-  auto min_quality = std::make_shared<float>(0.5f);
+  auto min_quality = std::make_shared<float>(ParamIndexOptions{}.min_quality);
   auto max_time = std::make_shared<float>(0.0f);
   auto rate = std::make_shared<float>(60.0f);
   opts->add_to(cmd);
@@ -101,7 +101,8 @@ void add_follow(CLI::App& app, int* exit_code) {
   cmd->add_option("--export", *exp,
                   "write the synthesized motion as .glb (at most " +
                       std::to_string(static_cast<int>(kMaxExportSeconds)) + " s of it)");
-  cmd->add_option("--min-quality", *min_quality, "minimum quality of the deformations used")
+  cmd->add_option("--min-quality", *min_quality,
+                  "minimum quality of the deformations used (default 0: every valid sample)")
       ->check(number_in(0.0, 1.0));
   cmd->add_option("--max-time", *max_time,
                   "simulated seconds before giving up (default: 3 x length / speed + 8, at most " +

@@ -1,10 +1,10 @@
 // Cost per query of ParamIndex::find (FLANN k-d tree) against a full scan
 // with the same scoring, over the size of a default bake: the default
-// ParamBox grid (25 turns x 26 strides x 19 facings x 6 cadences = 74,100
+// ParamBox grid (25 turns x 16 strides x 19 facings x 6 cadences = 45,600
 // samples), their outcomes computed by outcome_of() for a 37-frame, 30 fps
 // cycle walking 1.1 m/s along +Z (the shape of the built-in walker's cycle).
 // Every sample is valid with a quality in [0.5, 1], so the tree and the scan
-// both hold all 74,100 points. Queries: desired outcomes a controller asks
+// both hold all 45,600 points. Queries: desired outcomes a controller asks
 // for (see make_queries), and arbitrary ones.
 #include <benchmark/benchmark.h>
 
@@ -127,7 +127,7 @@ void BM_ParamIndexBruteForce(benchmark::State& state) { run_queries<true>(state)
 BENCHMARK(BM_ParamIndexFind)->ArgName("arbitrary")->Arg(0)->Arg(1);
 BENCHMARK(BM_ParamIndexBruteForce)->ArgName("arbitrary")->Arg(0)->Arg(1);
 
-// Building the tree over the 74,100 samples (once per asset load).
+// Building the tree over the 45,600 samples (once per asset load).
 void BM_ParamIndexBuild(benchmark::State& state) {
   const auto index = make_index();
   if (!index) {

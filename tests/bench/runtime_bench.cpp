@@ -82,7 +82,7 @@ void BM_Bake(benchmark::State& state) {
   const Cycle& c = cycle30();
   BakeOptions o;
   o.threads = static_cast<int>(state.range(0));
-  o.box.refine_levels = 0;  // exactly the grid: 25 x 26 x 19 x 6 = 74,100 samples
+  o.box.refine_levels = 0;  // exactly the grid: 25 x 16 x 19 x 6 = 45,600 samples
   int samples = 0;
   for (auto _ : state) {
     Result<BakeResult> r = bake(c, o);

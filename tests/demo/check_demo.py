@@ -16,7 +16,9 @@ for line in ("== analyze", "== bake", "== follow", "== summary", "coverage:", "s
 analysis = json.loads((out / "analysis.json").read_text())
 assert analysis["frames"] == 37 and abs(analysis["fps"] - 30) < 0.5, analysis
 bake = json.loads((out / "bake.json").read_text())
-assert bake["samples"] > 70000 and bake["threads"] >= 1, bake
+# The default box: 25 turns x 16 strides x 19 facings x 6 cadences, then the refinement.
+assert bake["grid_samples"] == 25 * 16 * 19 * 6 and bake["samples"] > bake["grid_samples"], bake
+assert bake["threads"] >= 1, bake
 report = json.loads((out / "follow_report.json").read_text())
 for key in ("arrived", "final_error_m", "foot_skate_cm_s", "foot_skate_contact_cm_s", "planted_drift_mm",
             "joint_speed_peak_ratio", "pop_ticks", "standing_motion_mm", "baseline_b0", "baseline_b1"):

@@ -216,8 +216,8 @@ std::vector<Case> cases() {
        "gait: ParseError: comma.json:3:1: not valid JSON: syntax error while parsing value - "
        "unexpected ']'; expected '[', '{', or a literal"},
       {"a path faster than the asset", {"follow", "walker.gait", "--path", "fast.json"}, 0,
-       "gait: note: fast.json: \"speed\" 9 m/s is more than this asset walks straight (1.10 m/s "
-       "at --min-quality 0.5): the character walks at most that fast"},
+       "gait: note: fast.json: \"speed\" 9 m/s is more than this asset walks straight (1.60 m/s "
+       "at --min-quality 0): the character walks at most that fast"},
       {"an export too long", {"follow", "walker.gait", "--path", "long.json", "--export", "long.glb"},
        1,
        "gait: OutOfRange: --export long.glb: the walk takes about 833 s (1000 m at 1.2 m/s); "

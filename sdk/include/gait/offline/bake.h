@@ -48,7 +48,7 @@ struct BakeResult {
 // is 0, and ParamIndex::build() refuses the asset.
 Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& options = {});
 
-// A progress bar for a terminal: "[#####.....]  45%  33345/74100" on stderr,
+// A progress bar for a terminal: "[#####.....]  45%  20520/45600" on stderr,
 // redrawn in place; prints nothing when stderr is not a terminal.
 std::function<void(int, int)> terminal_progress_bar(const char* label);
 

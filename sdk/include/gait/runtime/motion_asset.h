@@ -28,7 +28,7 @@ struct ParamAxis {
 // The parameter box of a bake: (turn, stride, facing, cadence).
 struct ParamBox {
   ParamAxis turn{-kPi, kPi, 25};
-  ParamAxis stride{0.0f, 2.5f, 26};
+  ParamAxis stride{0.0f, 1.5f, 16};
   ParamAxis facing{-kPi, kPi, 19};
   ParamAxis cadence{0.6f, 1.6f, 6};
   int refine_levels = 1;  // bisection passes near the valid boundary (0 = off)
