@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,13 @@ QualitySample make_sample(float turn, float stride, float facing, float cadence)
   s.reason = reason_for(s.params);
   // Quality falls with stride so shading can be checked: 0.9 at 0.5, 0.3 at 1.5.
   s.quality = s.valid() ? 1.2f - 0.6f * stride : 0.0f;
+  // The terms, for the term maps: reach falls with stride (to 0 at 2.5, the
+  // IK cells included), timing with cadence away from 1, the other two are
+  // high.
+  s.terms.reach = std::clamp(1.2f - 0.6f * stride, 0.0f, 1.0f);
+  s.terms.continuity = std::abs(turn) >= 1.0f - 1e-4f ? 0.0f : 1.0f;
+  s.terms.clearance = facing > 0.5f ? 0.0f : 1.0f;
+  s.terms.timing = 1.0f - std::abs(cadence - 1.0f);
   return s;
 }
 
@@ -280,18 +288,24 @@ TEST(QualityReportCoverage, TheCurveFallsWithTheMinimumQuality) {
   EXPECT_NE(md.find("| 0.70 | 5.7 % |"), std::string::npos) << md;
 }
 
-TEST(QualityReportMaps, FourSlicesWithCellsWhereTheySay) {
+TEST(QualityReportMaps, FourSlicesAndFourTermMapsWithCellsWhereTheySay) {
   const ParamBox b = small_box();
   const auto samples = grid_samples(b);
   const std::vector<MapImage> maps = render_quality_maps(b, samples);
-  ASSERT_EQ(maps.size(), 4u);
+  ASSERT_EQ(maps.size(), 8u);
   const struct {
     const char* name;
     int columns, rows;
   } kExpected[] = {{"turn_x_stride", 7, 5},
                    {"stride_x_facing", 5, 3},
                    {"turn_x_facing", 7, 3},
-                   {"stride_x_cadence", 5, 3}};
+                   {"stride_x_cadence", 5, 3},
+                   {"reach_turn_x_stride", 7, 5},
+                   {"continuity_turn_x_stride", 7, 5},
+                   {"clearance_turn_x_stride", 7, 5},
+                   {"timing_turn_x_stride", 7, 5}};
+  ASSERT_EQ(quality_map_names().size(), maps.size());
+  for (size_t k = 0; k < maps.size(); ++k) EXPECT_EQ(quality_map_names()[k], maps[k].name);
   for (const auto& e : kExpected) {
     const MapImage* m = find_map(maps, e.name);
     ASSERT_NE(m, nullptr) << e.name;
@@ -306,6 +320,28 @@ TEST(QualityReportMaps, FourSlicesWithCellsWhereTheySay) {
     EXPECT_LT(m->grid_left + m->columns * m->cell_px, m->width);
     EXPECT_LT(m->grid_top + m->rows * m->cell_px, m->height);
   }
+}
+
+TEST(QualityReportMaps, TermMapsShadeEveryCellByItsTerm) {
+  const ParamBox b = small_box();
+  const auto samples = grid_samples(b);
+  const std::vector<MapImage> maps = render_quality_maps(b, samples);
+  const MapImage* reach = find_map(maps, "reach_turn_x_stride");
+  const MapImage* continuity = find_map(maps, "continuity_turn_x_stride");
+  ASSERT_NE(reach, nullptr);
+  ASSERT_NE(continuity, nullptr);
+  auto brightness = [](Pixel p) { return p.r + p.g + p.b; };
+  // Reach falls with stride: darker at stride 0.5 (row 0) than at 1.5 (row
+  // 2), and the IK cells of stride 2.5 (row 4) are shaded too, lightest,
+  // not red as on the quality map.
+  const Pixel r0 = cell_pixel(*reach, 3, 0), r2 = cell_pixel(*reach, 3, 2), r4 = cell_pixel(*reach, 3, 4);
+  EXPECT_LT(brightness(r0), brightness(r2));
+  EXPECT_LT(brightness(r2), brightness(r4));
+  EXPECT_GT(r4.g, r4.r);  // the low end of the green ramp, not the IK red
+  // Continuity: 1 where |turn| < 1, 0 at the continuity discards (column 6).
+  const Pixel c_in = cell_pixel(*continuity, 3, 1), c_out = cell_pixel(*continuity, 6, 1);
+  EXPECT_LT(brightness(c_in), brightness(c_out));
+  EXPECT_GT(c_out.g, c_out.b);  // not the continuity magenta
 }
 
 TEST(QualityReportMaps, CellColoursFollowValidityAndReason) {
@@ -399,7 +435,7 @@ TEST(QualityReportMaps, WritesPngFilesThatDecodeToTheMaps) {
   std::vector<std::string> written;
   const Status st = write_quality_maps(b, samples, dir.string(), &written);
   ASSERT_TRUE(st.ok()) << st.to_string();
-  ASSERT_EQ(written.size(), 4u);
+  ASSERT_EQ(written.size(), 8u);
   const std::vector<MapImage> maps = render_quality_maps(b, samples);
   for (size_t k = 0; k < written.size(); ++k) {
     EXPECT_EQ(std::filesystem::path(written[k]).filename().string(), maps[k].name + ".png");

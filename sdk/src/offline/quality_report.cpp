@@ -455,10 +455,24 @@ Rgb lerp(Rgb a, Rgb b, float t) {
   return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
 }
 
-Rgb cell_color(const QualitySample& s) {
+// What a map shows: the quality (kQualityView) or one graded term.
+constexpr int kQualityView = -1;
+
+Rgb cell_color(const QualitySample& s, int view) {
+  // A term map shades every cell by its term, discarded or not: the term
+  // shows how close each sample is to that edge, the failed ones included.
+  if (view != kQualityView)
+    return lerp(kQualityLow, kQualityHigh, term_value(s.terms, static_cast<QualityTerm>(view)));
   if (s.valid()) return lerp(kQualityLow, kQualityHigh, s.quality);
   if (!reason_in_range(s.reason)) return kUnknownReason;
   return kReasonColor[static_cast<int>(s.reason)];
+}
+
+std::string map_name(int xa, int ya, int view) {
+  std::string name = std::string(param_axis_name(ParamAxisId(xa))) + "_x_" +
+                     param_axis_name(ParamAxisId(ya));
+  if (view != kQualityView) name = std::string(quality_term_name(QualityTerm(view))) + "_" + name;
+  return name;
 }
 
 // The ticks to label: every k-th value counted from the neutral one, so the
@@ -473,16 +487,16 @@ std::vector<int> tick_indices(int count, int neutral, int cell_px, int label_ext
 
 struct LegendEntry {
   std::string label;
-  int kind;  // 0 quality gradient, 1 swatch, 2 neutral marker
+  int kind;  // 0 quality gradient, 1 swatch, 2 neutral marker, 3 the gradient's scale
   Rgb color;
 };
 
 MapImage render_slice(const ParamBox& box, std::span<const QualitySample> samples, int xa,
-                      int ya, const int neutral[kParamAxisCount]) {
+                      int ya, const int neutral[kParamAxisCount], int view) {
   const ParamAxis& ax = axis_of(box, xa);
   const ParamAxis& ay = axis_of(box, ya);
   MapImage m;
-  m.name = std::string(param_axis_name(ParamAxisId(xa))) + "_x_" + param_axis_name(ParamAxisId(ya));
+  m.name = map_name(xa, ya, view);
   m.columns = ax.count;
   m.rows = ay.count;
   m.cell_px = std::clamp(480 / std::max(m.columns, m.rows), 16, 24);
@@ -496,7 +510,13 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
              axis_value_text(a, axis_of(box, a).value(neutral[a])) +
              (is_angle_axis(a) ? " deg" : "");
   }
-  const std::string title = std::string("Quality: ") + param_axis_name(ParamAxisId(xa)) + " x " +
+  std::string what = "Quality";
+  if (view != kQualityView) {
+    what = quality_term_name(QualityTerm(view));
+    what[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(what[0])));
+    what += " term";
+  }
+  const std::string title = what + ": " + param_axis_name(ParamAxisId(xa)) + " x " +
                             param_axis_name(ParamAxisId(ya)) + "  (" + fixed + ")";
 
   auto sample_at = [&](int i, int j) -> const QualitySample& {
@@ -516,11 +536,18 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
 
   // Legend: every colour that the map can show, so maps compare at a glance.
   std::vector<LegendEntry> legend;
-  legend.push_back({"valid: quality low to high", 0, kBlack});
-  legend.push_back({"IK: foot out of reach", 1, kReasonColor[1]});
-  legend.push_back({"continuity: joint jump", 1, kReasonColor[2]});
-  legend.push_back({"collision: legs touch", 1, kReasonColor[3]});
-  if (unknown_seen) legend.push_back({"unknown reason", 1, kUnknownReason});
+  if (view == kQualityView) {
+    legend.push_back({"valid: quality 0 to 1", 0, kBlack});
+    legend.push_back({"", 3, kBlack});
+    legend.push_back({"IK: foot out of reach", 1, kReasonColor[1]});
+    legend.push_back({"continuity: joint jump", 1, kReasonColor[2]});
+    legend.push_back({"collision: legs touch", 1, kReasonColor[3]});
+    if (unknown_seen) legend.push_back({"unknown reason", 1, kUnknownReason});
+  } else {
+    legend.push_back({std::string(quality_term_name(QualityTerm(view))) + " 0 to 1, every cell", 0,
+                      kBlack});
+    legend.push_back({"", 3, kBlack});
+  }
   legend.push_back({"neutral cell", 2, kBlack});
   const std::string slice_count = std::to_string(valid_cells) + " of " +
                                   std::to_string(m.columns * m.rows) + " cells valid";
@@ -551,10 +578,15 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
   const int legend_x = std::max({grid_right + 28, grid_right + xlabel_w / 2 + 16,
                                  m.grid_left + grid_w / 2 + Canvas::text_width(xtitle) / 2 + 16});
   const int swatch_w = 48, swatch_h = 16, entry_h = 26;
-  int legend_w = Canvas::text_width(slice_count);
+  // The gradient is wider than a swatch, to carry its scale; its label
+  // goes above it, the scale's values below.
+  const int gradient_w = 160;
+  int legend_w = std::max(Canvas::text_width(slice_count), gradient_w + 8);
   for (const LegendEntry& e : legend)
-    legend_w = std::max(legend_w, swatch_w + 10 + Canvas::text_width(e.label));
-  const int legend_h = entry_h * static_cast<int>(legend.size() + 1);
+    legend_w = std::max(legend_w, e.kind == 0 ? Canvas::text_width(e.label)
+                                              : swatch_w + 10 + Canvas::text_width(e.label));
+  // One row per entry, the scale's values one more, the slice count one more.
+  const int legend_h = entry_h * static_cast<int>(legend.size() + 2);
 
   m.width = std::max({legend_x + legend_w + kMargin, kMargin * 2 + Canvas::text_width(title),
                       grid_right + Canvas::text_width(xtitle) / 2 + kMargin,
@@ -572,7 +604,7 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
     for (int j = 0; j < m.rows; ++j) {
       const int x0 = m.grid_left + i * m.cell_px;
       const int y0 = m.grid_top + (m.rows - 1 - j) * m.cell_px;
-      cv.fill(x0, y0, x0 + m.cell_px - 1, y0 + m.cell_px - 1, cell_color(sample_at(i, j)));
+      cv.fill(x0, y0, x0 + m.cell_px - 1, y0 + m.cell_px - 1, cell_color(sample_at(i, j), view));
     }
   {
     const int x0 = m.grid_left + neutral[xa] * m.cell_px;
@@ -600,18 +632,34 @@ MapImage render_slice(const ParamBox& box, std::span<const QualitySample> sample
   for (const LegendEntry& e : legend) {
     const int sy = ly + (kTextHeight - swatch_h) / 2;
     if (e.kind == 0) {
-      for (int x = 0; x < swatch_w; ++x)
+      // The gradient's title; the gradient and its scale take the next row.
+      cv.text(legend_x, ly, e.label, kText);
+    } else if (e.kind == 3) {
+      for (int x = 0; x < gradient_w; ++x)
         cv.fill(legend_x + x, sy, legend_x + x + 1, sy + swatch_h,
-                lerp(kQualityLow, kQualityHigh, static_cast<float>(x) / (swatch_w - 1)));
+                lerp(kQualityLow, kQualityHigh, static_cast<float>(x) / (gradient_w - 1)));
+      // A tick every 0.1 under it, the ends and the middle labelled.
+      const int tick_top = sy + swatch_h + 1;
+      for (int k = 0; k <= 10; ++k) {
+        const int x = legend_x + (k * (gradient_w - 1) + 5) / 10;
+        cv.fill(x, tick_top, x + 1, tick_top + (k % 5 == 0 ? 6 : 3), kText);
+      }
+      for (const float v : {0.0f, 0.5f, 1.0f}) {
+        const std::string label = v == 0.5f ? "0.5" : (v == 0.0f ? "0" : "1");
+        const int x = legend_x + static_cast<int>(std::lround(v * (gradient_w - 1)));
+        cv.text(x - Canvas::text_width(label) / 2, tick_top + 9, label, kText);
+      }
+      ly += entry_h;  // the scale's values
     } else if (e.kind == 1) {
       cv.fill(legend_x, sy, legend_x + swatch_w, sy + swatch_h, e.color);
+      cv.text(legend_x + swatch_w + 10, ly, e.label, kText);
     } else {
       cv.fill(legend_x + swatch_w / 2 - swatch_h / 2, sy, legend_x + swatch_w / 2 + swatch_h / 2,
               sy + swatch_h, kGridGap);
       cv.frame(legend_x + swatch_w / 2 - swatch_h / 2, sy, legend_x + swatch_w / 2 + swatch_h / 2,
                sy + swatch_h, 2, kBlack);
+      cv.text(legend_x + swatch_w + 10, ly, e.label, kText);
     }
-    cv.text(legend_x + swatch_w + 10, ly, e.label, kText);
     ly += entry_h;
   }
   cv.text(legend_x, ly, slice_count, kText);
@@ -627,9 +675,9 @@ constexpr int kSlices[4][2] = {{0, 1}, {1, 2}, {0, 2}, {1, 3}};
 
 std::vector<std::string> quality_map_names() {
   std::vector<std::string> names;
-  for (const auto& s : kSlices)
-    names.push_back(std::string(param_axis_name(ParamAxisId(s[0]))) + "_x_" +
-                    param_axis_name(ParamAxisId(s[1])));
+  for (const auto& s : kSlices) names.push_back(map_name(s[0], s[1], kQualityView));
+  for (int t = 0; t < kQualityTermCount; ++t)
+    names.push_back(map_name(kSlices[0][0], kSlices[0][1], t));
   return names;
 }
 
@@ -644,7 +692,12 @@ std::vector<MapImage> render_quality_maps(const ParamBox& box,
   for (int a = 0; a < kParamAxisCount; ++a)
     neutral[a] = neutral_index(axis_of(box, a), kNeutralValue[a]);
   std::vector<MapImage> maps;
-  for (const auto& s : kSlices) maps.push_back(render_slice(box, samples, s[0], s[1], neutral));
+  for (const auto& s : kSlices)
+    maps.push_back(render_slice(box, samples, s[0], s[1], neutral, kQualityView));
+  // One map per term on the first (neutral) slice: which edge each region
+  // is near.
+  for (int t = 0; t < kQualityTermCount; ++t)
+    maps.push_back(render_slice(box, samples, kSlices[0][0], kSlices[0][1], neutral, t));
   return maps;
 }
 

@@ -135,15 +135,20 @@ struct MapImage {
 
 // Slices turn x stride, stride x facing, turn x facing and stride x cadence.
 // Valid cells are shaded by quality (light to dark green, 1 = darkest);
-// discarded cells by reason (IK red, continuity magenta, collision blue); each
-// map has a title, axis labels with ticks (degrees or scale), a legend and a
+// discarded cells by reason (IK red, continuity magenta, collision blue).
+// Then one map per graded term (QualityTerm order) of the turn x stride
+// slice, every cell shaded by that term, discarded or not. Each map has a
+// title, axis labels with ticks (degrees or scale), a legend with the
+// gradient's scale (a tick every 0.1; 0, 0.5 and 1 labelled) and a
 // black-and-white frame on the neutral cell. Returns an empty vector when
 // check_quality_grid fails.
 std::vector<MapImage> render_quality_maps(const ParamBox& box,
                                           std::span<const QualitySample> samples);
 
 // The file stems of render_quality_maps(), in its order ("turn_x_stride",
-// "stride_x_facing", "turn_x_facing", "stride_x_cadence"): what a bake will
+// "stride_x_facing", "turn_x_facing", "stride_x_cadence", then
+// "reach_turn_x_stride", "continuity_turn_x_stride",
+// "clearance_turn_x_stride", "timing_turn_x_stride"): what a bake will
 // write, known before it runs.
 std::vector<std::string> quality_map_names();
 
