@@ -56,12 +56,12 @@
 /* ---- version ------------------------------------------------------------ */
 
 #define GAIT_VERSION_MAJOR 0
-#define GAIT_VERSION_MINOR 3
+#define GAIT_VERSION_MINOR 4
 #define GAIT_VERSION_PATCH 0
 #define GAIT_MAKE_VERSION(major, minor, patch) \
   ((((uint32_t)(major)) << 16) | (((uint32_t)(minor)) << 8) | ((uint32_t)(patch)))
 #define GAIT_VERSION GAIT_MAKE_VERSION(GAIT_VERSION_MAJOR, GAIT_VERSION_MINOR, GAIT_VERSION_PATCH)
-#define GAIT_VERSION_STRING "0.3.0"
+#define GAIT_VERSION_STRING "0.4.0"
 
 /* ---- export macro ------------------------------------------------------- */
 
@@ -207,7 +207,7 @@ typedef struct gait_param_axis {
 } gait_param_axis;
 
 /* The box of parameters a bake samples on a grid. Defaults per axis:
- * turn [-pi, pi] rad x 25, stride [0, 2.5] x 26, facing [-pi, pi] rad x 19,
+ * turn [-pi, pi] rad x 25, stride [0, 1.5] x 16, facing [-pi, pi] rad x 19,
  * cadence [0.6, 1.6] x 6. refine_levels: bisection passes near the valid
  * boundary; 0 = the default (1), negative = none, at most 8. */
 typedef struct gait_param_box {
@@ -225,14 +225,15 @@ typedef struct gait_index_options {
   /* The paper's controllable quality: samples below it are never used, nor
    * are discarded ones. (0, 1]; 0 = the default: every valid sample. A
    * sample's quality is the lowest of its graded terms (gait_sample), 1 at
-   * the source cycle and 0 at a failure edge: 0.5 keeps the samples at
-   * least halfway from every edge, 0.9 the ones close to the source. */
+   * the source cycle and 0 at a failure edge: 0.5 keeps the samples up to
+   * 87 % of the way to every edge, 0.9 up to 63 % (docs/quality-space.md). */
   float min_quality;
   /* Nearest samples considered per query, 1..64; 0 = the default 16. */
   int32_t neighbours;
-  /* Among them the lowest distance + quality_weight * (1 - quality)
-   * + stride_weight * |stride - 1| wins.
-   * 0 = the default 0.225; a negative value means exactly 0. */
+  /* Among them the lowest distance + quality_weight * e / (e + max IK
+   * error) + stride_weight * |stride - 1| wins, e the sample's IK error
+   * (the share is 0 where its IK reaches every goal).
+   * 0 = the default 0.25; a negative value means exactly 0. */
   float quality_weight;
   /* Preference for the source's own stride (speed from cadence rather than
    * from stretched steps, whose gap the feet must close at toe-off).
@@ -336,7 +337,7 @@ GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asse
 
 /* Imports desc->source_path (or the built-in walker), detects the legs,
  * analyses the cycle, bakes the box on desc->threads threads and builds the
- * index. Seconds to minutes: the default box has 74100 samples; a 9x9x5x3 box
+ * index. Seconds: the default box has 45600 grid samples; a 9x9x5x3 box
  * takes well under a second on two cores. A glTF's external buffers and
  * images are read from its own folder (and below) only. Errors: as
  * gait_asset_load(), plus NOT_FOUND (missing file or clip, unmappable legs,
@@ -435,13 +436,24 @@ typedef enum gait_discard_reason {
   GAIT_DISCARD_FORCE_32 = 0x7fffffff
 } gait_discard_reason;
 
+/* The graded terms of a sample (docs/quality-space.md), each in [0, 1]: 1
+ * where the repaired motion is as good as the source cycle's own, 0 at the
+ * edge where the sample fails (the term of its discard reason is 0). */
+typedef struct gait_quality_terms {
+  float reach;      /* IK margin, IK error and planted drift */
+  float continuity; /* the largest per-frame joint jump */
+  float clearance;  /* the smallest distance between the leg capsules */
+  float timing;     /* leg segment and swing foot speeds (what cadence changes) */
+} gait_quality_terms;
+
 /* One baked quality sample: a point of the parameter box and its verdict. */
 typedef struct gait_sample {
   gait_params params;
   gait_outcome outcome;
-  float quality;              /* [0, 1]; 0 when discarded */
+  float quality;              /* [0, 1]: the lowest term; 0 when discarded */
   gait_discard_reason reason; /* GAIT_DISCARD_NONE = valid */
   int32_t indexed;            /* 1 = valid and quality >= min_quality: controllers use it */
+  gait_quality_terms terms;   /* what the quality is the lowest of */
 } gait_sample;
 
 /* Every sample of the asset (grid first, cadence fastest, then the

@@ -777,6 +777,7 @@ GAIT_API gait_result gait_asset_get_samples(const gait_asset* asset, gait_sample
       o.quality = q.quality;
       o.reason = static_cast<gait_discard_reason>(static_cast<int>(q.reason));
       o.indexed = asset->index->holds(static_cast<int>(i)) ? 1 : 0;
+      o.terms = {q.terms.reach, q.terms.continuity, q.terms.clearance, q.terms.timing};
     }
     return call.ok();
   });

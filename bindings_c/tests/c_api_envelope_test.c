@@ -14,7 +14,7 @@
 #include "c_test_support.h"
 
 static void test_samples(void) {
-  int32_t i, n = -1, indexed = 0, valid = 0;
+  int32_t i, n = -1, indexed = 0, valid = 0, graded = 0;
   gait_sample one;
   CHECK(g_samples != NULL && g_sample_count == g_info.sample_count);
   for (i = 0; i < g_sample_count; ++i) {
@@ -27,7 +27,27 @@ static void test_samples(void) {
     /* Indexed exactly when valid with quality >= min_quality. */
     CHECK(s->indexed == (is_valid && s->quality >= g_info.index.min_quality));
     if (!is_valid) CHECK(s->quality == 0.0f);
+    /* The terms: each in [0, 1]; a valid sample's quality is the lowest,
+     * and a discarded sample's reason has its term at 0. */
+    {
+      const float t[4] = {s->terms.reach, s->terms.continuity, s->terms.clearance,
+                          s->terms.timing};
+      float lowest = 1.0f;
+      int k;
+      for (k = 0; k < 4; ++k) {
+        CHECK(t[k] >= 0.0f && t[k] <= 1.0f);
+        if (t[k] < lowest) lowest = t[k];
+      }
+      if (is_valid) CHECK(s->quality == lowest);
+      if (s->reason == GAIT_DISCARD_IK) CHECK(s->terms.reach == 0.0f);
+      if (s->reason == GAIT_DISCARD_CONTINUITY) CHECK(s->terms.continuity == 0.0f);
+      if (s->reason == GAIT_DISCARD_COLLISION) CHECK(s->terms.clearance == 0.0f);
+      if (is_valid && s->quality > 0.9f) ++graded;
+    }
   }
+  /* The quality is graded: some samples are close to the source, and not
+   * every valid one scores the same. */
+  CHECK(graded > 0 && graded < valid);
   CHECK(valid == g_info.valid_sample_count);
   CHECK(indexed == g_info.indexed_sample_count);
   /* The grid comes first, cadence fastest: sample 1 is the second cadence. */
