@@ -8,6 +8,7 @@
 
 #include "clip_cases.h"
 #include "gait/offline/path_eval.h"
+#include "gait/offline/quality_report.h"
 #include "gait/runtime/param_index.h"
 
 namespace gait {
@@ -16,6 +17,58 @@ namespace {
 using test::ClipCase;
 
 class PathFollowing : public testing::TestWithParam<ClipCase> {};
+
+// The pop ticks and the mean peak joint speed of the Gait rows of the suite
+// with the controllers' index at `min_quality`.
+struct ThresholdRun {
+  int pop_ticks = 0;
+  float joint_peak_mean = 0.0f;
+  int arrived = 0, scenarios = 0;
+};
+ThresholdRun run_at(const std::shared_ptr<const MotionAsset>& asset, float min_quality) {
+  ParamIndexOptions io;
+  io.min_quality = min_quality;
+  Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(asset, io);
+  EXPECT_TRUE(index.ok()) << index.status().to_string();
+  ThresholdRun out;
+  if (!index.ok()) return out;
+  for (const PathSpec& spec : standard_scenarios(20)) {
+    FollowOptions o;
+    Result<FollowResult> r = simulate_follow(*index, spec, o);
+    EXPECT_TRUE(r.ok()) << r.status().to_string();
+    if (!r.ok()) continue;
+    out.pop_ticks += r->measures.pop_ticks;
+    out.joint_peak_mean += r->measures.joint_speed_peak_ratio;
+    out.arrived += r->measures.arrived ? 1 : 0;
+    ++out.scenarios;
+  }
+  if (out.scenarios) out.joint_peak_mean /= static_cast<float>(out.scenarios);
+  return out;
+}
+
+// The threshold controls: the samples at quality 0.9 or more are 20-80 % of
+// those at 0.5 or more (it matters without emptying the space), and raising
+// the controllers' min quality from 0.5 to 0.9 whips the legs less (fewer
+// pop ticks, a lower peak joint speed) while every scenario still arrives.
+void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
+  const Coverage c = compute_coverage(*asset);
+  ASSERT_GE(c.by_quality.size(), 4u);
+  ASSERT_FLOAT_EQ(c.by_quality[0].min_quality, 0.5f);
+  ASSERT_FLOAT_EQ(c.by_quality[3].min_quality, 0.9f);
+  ASSERT_GT(c.by_quality[0].samples, 0);
+  const float share =
+      static_cast<float>(c.by_quality[3].samples) / static_cast<float>(c.by_quality[0].samples);
+  EXPECT_GE(share, 0.2f) << c.by_quality[3].samples << " of " << c.by_quality[0].samples;
+  EXPECT_LE(share, 0.8f) << c.by_quality[3].samples << " of " << c.by_quality[0].samples;
+  const ThresholdRun half = run_at(asset, 0.5f), high = run_at(asset, 0.9f);
+  EXPECT_EQ(high.arrived, high.scenarios);
+  EXPECT_LT(high.pop_ticks, half.pop_ticks);
+  EXPECT_LT(high.joint_peak_mean, half.joint_peak_mean);
+  std::printf("[ measure ] quality >= 0.9: %.0f %% of >= 0.5; pop ticks %d -> %d, joint speed "
+              "peak %.2f -> %.2f (x source) from min quality 0.5 to 0.9\n",
+              100.0f * share, half.pop_ticks, high.pop_ticks, half.joint_peak_mean,
+              high.joint_peak_mean);
+}
 
 FollowMeasures run(const std::shared_ptr<const ParamIndex>& index, const PathSpec& spec,
                    ControllerMode mode) {
@@ -93,6 +146,7 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   // is not below B0 on CMU 16_15 (docs/limitations.md).
   std::sort(contact_ratios.begin(), contact_ratios.end());
   EXPECT_GE(contact_ratios[contact_ratios.size() / 2], 3.0f);
+  check_threshold(baked->asset);
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);
   RecordProperty("pop_ticks", pop_ticks);
