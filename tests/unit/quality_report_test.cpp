@@ -285,7 +285,9 @@ TEST(QualityReportCoverage, TheCurveFallsWithTheMinimumQuality) {
   EXPECT_TRUE(j["by_quality"][4]["speed_range_mps"].empty());
   EXPECT_TRUE(j["terms"].contains("timing"));
   const std::string md = coverage_table_markdown(c);
-  EXPECT_NE(md.find("| 0.70 | 5.7 % |"), std::string::npos) << md;
+  // 18 samples at 0.7, half of the 36 at 0.5.
+  EXPECT_NE(md.find("| 0.70 | 5.7 % | 18 | 50.0 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.50 | 11.4 % | 36 | 100.0 % |"), std::string::npos) << md;
 }
 
 TEST(QualityReportMaps, FourSlicesAndFourTermMapsWithCellsWhereTheySay) {

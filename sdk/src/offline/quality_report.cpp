@@ -279,12 +279,17 @@ std::string coverage_table_markdown(const Coverage& c) {
     o << "| discarded: " << kReasonText[r] << " | " << c.discarded[r] << " |\n";
   o << "| straight walking, valid speed (m/s) | " << speed_cell(c.neutral_speed) << " |\n";
   if (!c.by_quality.empty()) {
-    o << "\n**Coverage by minimum quality** (share of the grid that qualifies; straight-walk "
-         "speed range)\n\n";
-    o << "| min quality | valid | straight walking (m/s) |\n|---:|---:|---|\n";
+    o << "\n**Coverage by minimum quality** (share of the grid that qualifies; samples, grid "
+         "and refinement, and their share of those at 0.5 or more; straight-walk speed "
+         "range)\n\n";
+    o << "| min quality | valid | samples | of those at 0.5 | straight walking (m/s) |\n"
+         "|---:|---:|---:|---:|---|\n";
+    const int at_half = c.by_quality.empty() ? 0 : c.by_quality.front().samples;
     for (const QualityCoverage& q : c.by_quality)
       o << "| " << fmt("%.2f", q.min_quality) << " | " << percent(q.valid_fraction) << " | "
-        << speed_cell(q.speed) << " |\n";
+        << q.samples << " | "
+        << (at_half > 0 ? percent(static_cast<float>(q.samples) / at_half) : std::string("-"))
+        << " | " << speed_cell(q.speed) << " |\n";
     o << "\n**Quality terms** (mean over the grid; share of valid samples each one limits)\n\n";
     o << "| term | mean | limits |\n|---|---:|---:|\n";
     for (int t = 0; t < kQualityTermCount; ++t)
