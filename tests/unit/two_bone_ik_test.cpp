@@ -399,6 +399,32 @@ TEST(TwoBoneIk, HyperextendedKneeBendsForwardWithoutTwistingThigh) {
       << "thigh turned by " << thigh_turn << " rad for a swing of " << swing;
 }
 
+// A knee a fraction of a degree from straight, bent sideways (its hinge
+// axis then points forward: noise of the joint positions, not the knee's
+// real axis), and a goal that asks the knee to bend toward the pole: the
+// thigh swings, it does not twist by the quarter turn that maps that noisy
+// hinge onto the new one (CesiumMan's thigh turned 55 degrees in one tick
+// as its leg passed straight at heel strike).
+TEST(TwoBoneIk, NearlyStraightKneeDoesNotTwistTheThighByItsNoisyHinge) {
+  for (const float side : {0.001f, 0.002f, 0.004f}) {  // m off the hip-ankle line: 0.25-1 deg
+    Leg leg = canonical_leg(0.45f, 0.43f, 0.0f);
+    leg.knee.x += side;
+    leg.pole = leg.knee + Vec3(0.0f, 0.0f, 0.3f);
+    const Vec3 target = leg.ankle + Vec3(0.0f, 0.1f, 0.0f);
+    const Solve r = solve(leg, target);
+    ASSERT_TRUE(r.status.ok());
+    EXPECT_LT(glm::length(r.ankle - target), 1e-4f);
+    EXPECT_GT(r.knee.z - leg.hip.z, 0.05f) << side;  // toward the pole
+    const float thigh_turn =
+        2.0f * std::acos(std::min(1.0f, std::abs(r.start_correction.w)));
+    const float swing =
+        std::acos(std::min(1.0f, glm::dot(glm::normalize(r.knee - leg.hip),
+                                          glm::normalize(leg.knee - leg.hip))));
+    EXPECT_LT(thigh_turn, swing + 0.15f)
+        << side << " m: the thigh turned by " << thigh_turn << " rad for a swing of " << swing;
+  }
+}
+
 TEST(TwoBoneIk, WeightZeroLeavesPoseUnchanged) {
   const Leg leg = canonical_leg();
   const Vec3 target = leg.ankle + Vec3(0.05f, 0.2f, 0.1f);

@@ -11,6 +11,9 @@ namespace {
 // Below this sine the posed knee counts as straight (~0.06 degrees): its
 // hinge can no longer be read from the joint positions.
 constexpr float kStraightKneeSin = 1e-3f;
+// The knee bend (sine of its angle) from which the posed hinge axis is taken
+// whole for the thigh's frame; between kStraightKneeSin and this it fades in.
+constexpr float kHingeTrustSin = 0.05f;
 
 bool finite(const Quat& q) {
   return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
@@ -274,19 +277,32 @@ Status TwoBoneIkJob::run() const {
   const Vec3 xn = knee_offset * inv_upper;
   const Vec3 yn = glm::cross(v, u);  // unit: v is perpendicular to u
   const Vec3 zn = glm::cross(xn, yn);
-  // Posed thigh frame. The hinge sign is the one that twists the thigh least
-  // (a slightly hyperextended knee counts as bent by a negative angle).
+  // Posed thigh frame. Its hinge axis is the posed knee's, with the sign
+  // that twists the thigh least (a slightly hyperextended knee counts as
+  // bent by a negative angle), while the knee is bent enough for that axis
+  // to mean something; toward straight it fades into the least-twist axis
+  // (the new hinge made perpendicular to the thigh). A nearly straight
+  // knee's hinge is noise: taken whole below ~3 degrees it twisted the
+  // thigh by up to 55 degrees in one tick as CesiumMan's leg passed
+  // straight at heel strike.
   const Vec3 xo = ab * inv_upper;
   const Vec3 hinge = glm::cross(ab, bc);
   const float hinge_len = glm::length(hinge);
-  Vec3 yo;
-  if (hinge_len > kStraightKneeSin * upper * lower) {
-    yo = hinge * (1.0f / hinge_len);
-    if (glm::dot(yo, yn) < 0.0f) yo = -yo;
-  } else {
-    yo = yn - xo * glm::dot(xo, yn);
+  Vec3 yo = yn - xo * glm::dot(xo, yn);
+  {
     const float len = glm::length(yo);
     yo = len > 1e-6f ? yo * (1.0f / len) : any_perpendicular(xo);
+  }
+  const float knee_sin = hinge_len / (upper * lower);
+  if (knee_sin > kStraightKneeSin) {
+    Vec3 posed = hinge * (1.0f / hinge_len);
+    if (glm::dot(posed, yn) < 0.0f) posed = -posed;
+    const float x =
+        std::min(1.0f, (knee_sin - kStraightKneeSin) / (kHingeTrustSin - kStraightKneeSin));
+    const float t = x * x * (3.0f - 2.0f * x);  // smoothstep
+    const Vec3 y = yo * (1.0f - t) + posed * t;
+    const float len = glm::length(y);
+    if (len > 1e-6f) yo = y * (1.0f / len);
   }
   const Vec3 zo = glm::cross(xo, yo);
 
@@ -304,6 +320,17 @@ Status TwoBoneIkJob::run() const {
   const Vec3 wanted = (end_offset - knee_offset) * inv_lower;
   Quat cm = rotation_about(yn, glm::dot(carried, wanted),
                            glm::dot(glm::cross(carried, wanted), yn));
+  // Where the thigh's frame took the least-twist axis instead of the posed
+  // hinge (a nearly straight knee), the carried shin leans off the new bend
+  // plane by a fraction of a degree: the shortest turn that is left puts the
+  // ankle on its goal.
+  {
+    const Vec3 got = cm * carried;
+    const float c = glm::dot(got, wanted);
+    const Vec3 axis = glm::cross(got, wanted);
+    const float s_len = glm::length(axis);
+    if (s_len > 1e-7f && c > 0.0f) cm = glm::normalize(rotation_about(axis / s_len, c, s_len) * cm);
+  }
 
   // At full weight the corrections put the ankle at s + end_offset (to float
   // rounding, ~1e-7 m; the tests check it from the quaternions); a partial
