@@ -30,10 +30,18 @@ target_link_options(gait_c_shared PRIVATE
   "LINKER:--version-script=${GAIT_C_VERSION_SCRIPT}"
   "LINKER:--exclude-libs,ALL"
   "LINKER:--no-undefined")
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(GAIT_C_SOVERSION "0.${PROJECT_VERSION_MINOR}")
+else()
+  set(GAIT_C_SOVERSION "${PROJECT_VERSION_MAJOR}")
+endif()
 set_target_properties(gait_c_shared PROPERTIES
   OUTPUT_NAME gait_c
   VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
+  # While the major version is 0 a minor version may change a struct's
+  # layout (gait_sample grew in 0.4), so the soname carries it: a program
+  # built against 0.3 does not load 0.4 and read past its buffers.
+  SOVERSION ${GAIT_C_SOVERSION}
   LINK_DEPENDS ${GAIT_C_VERSION_SCRIPT}
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)

@@ -90,7 +90,8 @@ typedef enum gait_result {
   GAIT_RESULT_INVALID_ARGUMENT = 1, /* NULL handle or pointer, bad struct_size, non-finite number */
   GAIT_RESULT_NOT_FOUND = 2,        /* no such file, joint or clip; no sample qualifies */
   GAIT_RESULT_PARSE_ERROR = 3,      /* malformed glTF/BVH (the message says where) */
-  GAIT_RESULT_UNSUPPORTED = 4,      /* unknown file type, newer asset format version, a clip
+  GAIT_RESULT_UNSUPPORTED = 4,      /* unknown file type, newer or older (version 1) asset
+                                       format version, a clip
                                        that is not a walk, an IK rig, a glTF uri outside
                                        the glTF's folder */
   GAIT_RESULT_IO_ERROR = 5,         /* the OS refused a read or write; a folder or device
@@ -329,7 +330,8 @@ typedef struct gait_asset_bake_desc {
  * Errors: INVALID_ARGUMENT (NULL desc/out, bad struct_size, neither path nor
  * data, one allocator hook NULL); NOT_FOUND (no such file, or no sample
  * qualifies); IO_ERROR; CORRUPT (bad tag, size, hash or content; the message
- * gives the byte offset and field); UNSUPPORTED (a newer format version);
+ * gives the byte offset and field); UNSUPPORTED (a newer format version, or
+ * version 1, whose ungraded quality must be rebaked);
  * OUT_OF_RANGE (a finite index option outside its limits; a non-finite one
  * is INVALID_ARGUMENT); OUT_OF_MEMORY. *out is set only on OK. */
 GAIT_API gait_result gait_asset_load(const gait_asset_load_desc* desc, gait_asset** out,

@@ -122,7 +122,7 @@ class App {
   // Panel state.
   std::string path_field_;
   std::string error_;
-  float min_quality_ = 0.5f;
+  float min_quality_ = 0.0f;
   float speed_ = 1.2f;
   bool fixed_facing_ = false;
   float facing_deg_ = 0.0f;

@@ -235,10 +235,11 @@ void add_bake(CLI::App& app, int* exit_code) {
   bopts->add_to(cmd);
   cmd->add_option("-o,--output", *out, "output .gait asset")->required();
   cmd->add_option("--maps", *maps, "folder for the PNG maps of the quality space");
-  cmd->add_flag("--json", *json, "print one JSON object");
+  CLI::Option* json_flag = cmd->add_flag("--json", *json, "print one JSON object");
   cmd->add_flag("--json-samples", *json_samples,
                 "with --json: every sample's parameters, outcome, reason, quality, terms and "
-                "measures as samples_detail");
+                "measures as samples_detail")
+      ->needs(json_flag);
   cmd->callback([=] {
     for (const std::string& e : {opts->check(false), bopts->check()})
       if (!e.empty()) {

@@ -65,11 +65,14 @@ void add_suite(CLI::App& app, int* exit_code) {
   opts->add_to(cmd);
   cmd->add_option("--min-quality", *min_quality,
                   "the controllers' minimum sample quality, [0, 1] (default 0: every valid "
-                  "sample)");
+                  "sample)")
+      ->check(number_in(0.0, 1.0));
   cmd->add_option("--quality-weight", *quality_weight,
-                  "the controllers' pull toward higher quality among the nearest samples, >= 0 "
+                  "the controllers' pull toward the smaller IK error among the nearest samples, "
+                  "0 to 100 "
                   "(default " + std::to_string(ParamIndexOptions{}.quality_weight).substr(0, 4) +
-                      ")");
+                      ")")
+      ->check(number_in(0.0, 100.0));
   cmd->add_option("--markdown", *md, "write the results table (Markdown) here");
   cmd->add_option("--json", *json_out, "write every measure (JSON) here");
   cmd->add_option("--summary", *summary_md,

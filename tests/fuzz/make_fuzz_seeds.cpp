@@ -43,6 +43,7 @@
 #include "gait/offline/cycle_analysis.h"
 #include "gait/offline/gltf_exporter.h"
 #include "gait/offline/import.h"
+#include "gait/runtime/param_index.h"
 #include "gait/offline/leg_map_detect.h"
 
 namespace fs = std::filesystem;
@@ -394,11 +395,13 @@ gait::Result<std::shared_ptr<const gait::MotionAsset>> bake_small(const gait::Ch
   return b->asset;
 }
 
-// Samples a ParamIndex would use (valid, quality >= the default 0.5).
+// Samples a ParamIndex with the default options would use (valid, quality
+// >= its default min_quality), as the harnesses build it.
 int qualifying(const gait::MotionAsset& a) {
+  const float min_quality = gait::ParamIndexOptions{}.min_quality;
   int n = 0;
   for (const gait::QualitySample& q : a.samples())
-    n += q.reason == gait::DiscardReason::kNone && q.quality >= 0.5f;
+    n += q.reason == gait::DiscardReason::kNone && q.quality >= min_quality;
   return n;
 }
 

@@ -95,6 +95,8 @@ class ErrorsDoc : public ::testing::Test {
     write_text(dir_ / "cut.glb", glb.substr(0, 1000));
     const std::string gait = read_text(dir_ / "walker.gait");
     write_text(dir_ / "cut.gait", gait.substr(0, 20));
+    fs::copy_file(fs::path(GAIT_SOURCE_DIR) / "tests" / "data" / "asset_v1_small.gait",
+                  dir_ / "old.gait", fs::copy_options::overwrite_existing);
     write_text(dir_ / "two_joints.bvh", kTwoJointBvh);
     std::string broken = kTwoJointBvh;
     broken.replace(broken.find("Zrotation Xrotation Yrotation\n    End"), 29,
@@ -194,6 +196,10 @@ std::vector<Case> cases() {
        "folder"},
       {"a truncated asset", {"follow", "cut.gait", "--path", "path.json"}, 1,
        "gait: Corrupt: cut.gait: byte 20: truncated: file has 20 bytes, a Gait header needs 28"},
+      {"an asset of an older Gait", {"follow", "old.gait", "--path", "path.json"}, 1,
+       "gait: Unsupported: old.gait: byte 4: asset version 1 holds the ungraded quality of an "
+       "older Gait (no quality terms; a minimum quality would select other samples than it "
+       "says); rebake it with this Gait (version 2)"},
       // Bake.
       {"no valid sample",
        {"bake", "--builtin", "-o", "new.gait", "--grid", "5", "5", "3", "3", "--stride-range", "2",

@@ -321,7 +321,7 @@ TEST(ParamIndexTest, IkTermBreaksTiesTowardTheSmallerIkError) {
 }
 
 TEST(ParamIndexTest, IkTermChoosesOnlyAmongTheK) {
-  // Nearer sample 0 (0.2 units, q 0.5: score 0.3125) against farther sample 1
+  // Nearer sample 0 (0.2 units, q 0.5: score 0.325) against farther sample 1
   // (0.25 units, q 1: score 0.25).
   const auto asset = make_asset({make_sample({1.05f, 0.0f, 0.0f, 0.0f}, 0.5f),
                                  make_sample({0.9375f, 0.0f, 0.0f, 0.0f}, 1.0f)});

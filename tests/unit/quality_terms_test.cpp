@@ -161,15 +161,32 @@ TEST(QualityTerms, ReachFallsAsTheStrideGrowsTowardItsEdge) {
 
 TEST(QualityTerms, QualityIsTheLowestTerm) {
   ASSERT_TRUE(walker());
+  int valid = 0;
   for (float turn : {-0.3f, 0.0f, 0.4f})
     for (float stride : {0.6f, 0.9f}) {
       const QualitySample q =
           evaluate_quality(*walker(), DeformParams{turn, stride, 0.1f, 1.1f});
       if (!q.valid()) continue;
+      ++valid;
       EXPECT_EQ(q.quality, q.terms.lowest());
       EXPECT_EQ(q.quality, std::min({q.terms.reach, q.terms.continuity, q.terms.clearance,
                                      q.terms.timing}));
     }
+  EXPECT_GE(valid, 3);
+}
+
+TEST(QualityTerms, AZeroThresholdStillScoresTheSourceOne) {
+  // No IK error allowed at all: the source (whose IK reaches every goal)
+  // scores 1 instead of 0.
+  QualitySettings strict;
+  strict.max_ik_error = 0.0f;
+  const auto asset = walker_asset(strict);
+  ASSERT_TRUE(asset);
+  const QualitySample q = evaluate_quality(*asset, DeformParams{});
+  ASSERT_TRUE(q.valid()) << discard_reason_name(q.reason);
+  EXPECT_EQ(q.ik_error, 0.0f);
+  EXPECT_EQ(q.terms.reach, 1.0f);
+  EXPECT_EQ(q.quality, 1.0f);
 }
 
 TEST(QualityTerms, MaxTimingRatioIsValidated) {

@@ -82,13 +82,19 @@ Result<uint64_t> check_header(std::span<const uint8_t> head, uint64_t file_size,
                       ": asset version " + std::to_string(version) +
                       " is newer than this Gait (" + std::to_string(kAssetVersion) +
                       "); rebake the asset or update Gait"};
-  if (version < kAssetVersion)
+  if (version == 1)
     return Status{StatusCode::kUnsupported,
                   source + ": byte " + std::to_string(kAssetVersionOffset) +
                       ": asset version " + std::to_string(version) +
                       " holds the ungraded quality of an older Gait (no quality terms; a "
                       "minimum quality would select other samples than it says); rebake it "
                       "with this Gait (version " +
+                      std::to_string(kAssetVersion) + ")"};
+  if (version < kAssetVersion)
+    return Status{StatusCode::kUnsupported,
+                  source + ": byte " + std::to_string(kAssetVersionOffset) +
+                      ": asset version " + std::to_string(version) +
+                      " is older than this Gait reads; rebake it with this Gait (version " +
                       std::to_string(kAssetVersion) + ")"};
   const uint32_t flags = load_u32(head.data() + kAssetFlagsOffset);
   if (flags != 0)

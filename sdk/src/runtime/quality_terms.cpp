@@ -12,9 +12,11 @@ namespace {
 // whole margin).
 constexpr float kMarginFloor = 0.02f;
 
-// A term is 1 at the source's own measure, unless the source itself lies
-// in the last quarter of the way to the discard edge: then at 3/4 of the
-// way (the source scores below 1 there, which says it is near failing).
+// The IK error, drift and continuity terms are 1 at the source's own
+// measure, unless the source itself lies in the last quarter of the way to
+// the discard edge: then at 3/4 of the way (the source scores below 1
+// there, which says it is near failing). The margin and clearance terms are
+// 1 at the source's own measure.
 constexpr float kReferenceShare = 0.75f;
 
 // The shape of every term: 1 - w^5, where w is the share of the way from
@@ -36,7 +38,10 @@ float shaped(float linear) {
 // `edge`.
 float falling(float x, float ref, float edge) {
   const float span = ref - edge;
-  if (!(std::abs(span) > 1e-9f) || !std::isfinite(x)) return 0.0f;
+  if (!std::isfinite(x)) return 0.0f;
+  // A threshold of 0 where the source measures 0 (no IK error, drift or
+  // joint jump allowed): the source scores 1, anything past it 0.
+  if (!(std::abs(span) > 1e-9f)) return std::abs(x - ref) <= 1e-9f ? 1.0f : 0.0f;
   return std::clamp((x - edge) / span, 0.0f, 1.0f);
 }
 
@@ -185,7 +190,9 @@ QualityReference measure_reference(const MotionAsset& a) {
   QualityTrace trace;
   const DeformParams neutral{};
   const QualitySample q = evaluate_quality(a, neutral, &trace);
-  if (trace.frames.empty() || !std::isfinite(q.ik_error)) return ref;
+  // A source whose own repair failed part way (ik_error 1e9) has no measures
+  // to grade against; its samples then grade against the defaults.
+  if (trace.frames.empty() || !std::isfinite(q.ik_error) || q.ik_error >= 1e9f) return ref;
   const FrameMeasures m = measure_frames(a, trace.frames, neutral.cadence);
   ref.measured = true;
   ref.ik_margin = m.ik_margin;

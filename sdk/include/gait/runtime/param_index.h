@@ -80,7 +80,7 @@ Outcome outcome_of(float speed, float turn_rate, float facing);
 struct ParamMatch {
   int sample = -1;       // index into asset.samples()
   float distance = 0.0f; // normalized outcome distance of that sample (key units)
-  float score = 0.0f;    // distance + quality_weight * (1 - quality)
+  float score = 0.0f;    // distance + quality_weight * e / (e + max_ik_error)
                          // + stride_weight * |stride - 1| (lower is better)
 };
 

@@ -62,7 +62,9 @@ struct QualityTerms {
   // The IK margin: the smallest distance of a leg from full extension toward
   // its goal (QualitySample::ik_margin) against the source's, and the IK
   // error and planted drift against their discard thresholds (the lowest of
-  // the three). 0 at full extension or at the IK discard.
+  // the three). The margin's part is 0 at 2 % of the leg length below the
+  // source's margin, or at full extension if the source's margin is larger;
+  // the others at the IK discard.
   float reach = 0.0f;
   // The largest per-frame excess turn of a leg segment (joint_jump) against
   // the source's, 0 at max_joint_jump (the continuity discard).
