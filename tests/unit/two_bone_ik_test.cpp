@@ -366,6 +366,17 @@ TEST(TwoBoneIk, PoleOnTargetLineKeepsPreviousBendPlane) {
   }
 }
 
+// The thigh's whole turn (the start correction's angle) and the part of it
+// that swings its direction, in radians: the rest is twist about itself.
+struct ThighTurn {
+  float turn, swing;
+};
+ThighTurn thigh_turn(const Leg& leg, const Solve& r) {
+  return {2.0f * std::acos(std::min(1.0f, std::abs(r.start_correction.w))),
+          std::acos(std::min(1.0f, glm::dot(glm::normalize(r.knee - leg.hip),
+                                            glm::normalize(leg.knee - leg.hip))))};
+}
+
 TEST(TwoBoneIk, StraightPosedKneeBendsTowardPole) {
   Leg leg = canonical_leg(0.45f, 0.43f, 0.0f);
   leg.pole = leg.knee + Vec3(0.0f, 0.0f, 0.3f);
@@ -390,13 +401,9 @@ TEST(TwoBoneIk, HyperextendedKneeBendsForwardWithoutTwistingThigh) {
   EXPECT_GT(r.knee.z - leg.hip.z, 0.05f);
   // The thigh's whole turn is (nearly) just the swing of its direction: no
   // twist about itself (a wrong hinge sign would add half a turn).
-  const float thigh_turn =
-      2.0f * std::acos(std::min(1.0f, std::abs(r.start_correction.w)));
-  const float swing =
-      std::acos(std::min(1.0f, glm::dot(glm::normalize(r.knee - leg.hip),
-                                        glm::normalize(leg.knee - leg.hip))));
-  EXPECT_LT(thigh_turn, swing + 0.05f)
-      << "thigh turned by " << thigh_turn << " rad for a swing of " << swing;
+  const ThighTurn t = thigh_turn(leg, r);
+  EXPECT_LT(t.turn, t.swing + 0.05f)
+      << "thigh turned by " << t.turn << " rad for a swing of " << t.swing;
 }
 
 // A knee a fraction of a degree from straight, bent sideways (its hinge
@@ -415,13 +422,9 @@ TEST(TwoBoneIk, NearlyStraightKneeDoesNotTwistTheThighByItsNoisyHinge) {
     ASSERT_TRUE(r.status.ok());
     EXPECT_LT(glm::length(r.ankle - target), 1e-4f);
     EXPECT_GT(r.knee.z - leg.hip.z, 0.05f) << side;  // toward the pole
-    const float thigh_turn =
-        2.0f * std::acos(std::min(1.0f, std::abs(r.start_correction.w)));
-    const float swing =
-        std::acos(std::min(1.0f, glm::dot(glm::normalize(r.knee - leg.hip),
-                                          glm::normalize(leg.knee - leg.hip))));
-    EXPECT_LT(thigh_turn, swing + 0.15f)
-        << side << " m: the thigh turned by " << thigh_turn << " rad for a swing of " << swing;
+    const ThighTurn t = thigh_turn(leg, r);
+    EXPECT_LT(t.turn, t.swing + 0.15f)
+        << side << " m: the thigh turned by " << t.turn << " rad for a swing of " << t.swing;
   }
 }
 
