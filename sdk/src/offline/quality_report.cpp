@@ -284,7 +284,7 @@ std::string coverage_table_markdown(const Coverage& c) {
          "range)\n\n";
     o << "| min quality | valid | samples | of those at 0.5 | straight walking (m/s) |\n"
          "|---:|---:|---:|---:|---|\n";
-    const int at_half = c.by_quality.empty() ? 0 : c.by_quality.front().samples;
+    const int at_half = c.by_quality.front().samples;
     for (const QualityCoverage& q : c.by_quality)
       o << "| " << fmt("%.2f", q.min_quality) << " | " << percent(q.valid_fraction) << " | "
         << q.samples << " | "

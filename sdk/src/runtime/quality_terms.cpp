@@ -110,16 +110,23 @@ FrameMeasures measure_frames(const MotionAsset& a, std::span<const LegFrame> fra
   // Per frame of the simulation, in seconds of play at this cadence.
   const float rate = a.cycle().fps * cadence;
   int swing_frames[kSideCount] = {};
+  // Each frame's segment directions, kept for the next frame's turn.
+  Vec3 dir[kSideCount][3], prev_dir[kSideCount][3];
   for (size_t i = 0; i < frames.size(); ++i) {
     const LegFrame& f = frames[i];
-    for (int s = 0; s < kSideCount; ++s)
+    for (int s = 0; s < kSideCount; ++s) {
       m.ik_margin = std::min(m.ik_margin, length[s] - glm::length(f.goal[s] - f.hip[s]));
+      for (int k = 0; k < 3; ++k) {
+        prev_dir[s][k] = dir[s][k];
+        dir[s][k] = segment_dir(f, s, k);
+      }
+    }
     if (i == 0) continue;
     const LegFrame& p = frames[i - 1];
     for (int s = 0; s < kSideCount; ++s) {
       for (int k = 0; k < 3; ++k) {
-        const float turn = std::acos(
-            std::clamp(glm::dot(segment_dir(p, s, k), segment_dir(f, s, k)), -1.0f, 1.0f));
+        const float turn =
+            std::acos(std::clamp(glm::dot(prev_dir[s][k], dir[s][k]), -1.0f, 1.0f));
         m.segment_speed[s][k] += turn * rate;
       }
       if (p.phase[s] == FootPhase::kFlying && f.phase[s] == FootPhase::kFlying) {
