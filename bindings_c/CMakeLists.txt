@@ -39,8 +39,9 @@ set_target_properties(gait_c_shared PROPERTIES
   OUTPUT_NAME gait_c
   VERSION ${PROJECT_VERSION}
   # While the major version is 0 a minor version may change a struct's
-  # layout (gait_sample grew in 0.4), so the soname carries it: a program
-  # built against 0.3 does not load 0.4 and read past its buffers.
+  # layout (gait_sample grew in 0.4, gait_foot_state in 0.5), so the
+  # soname carries it: a program built against 0.4 does not load 0.5 and
+  # read past its buffers.
   SOVERSION ${GAIT_C_SOVERSION}
   LINK_DEPENDS ${GAIT_C_VERSION_SCRIPT}
   CXX_VISIBILITY_PRESET hidden

@@ -56,12 +56,12 @@
 /* ---- version ------------------------------------------------------------ */
 
 #define GAIT_VERSION_MAJOR 0
-#define GAIT_VERSION_MINOR 4
+#define GAIT_VERSION_MINOR 5
 #define GAIT_VERSION_PATCH 0
 #define GAIT_MAKE_VERSION(major, minor, patch) \
   ((((uint32_t)(major)) << 16) | (((uint32_t)(minor)) << 8) | ((uint32_t)(patch)))
 #define GAIT_VERSION GAIT_MAKE_VERSION(GAIT_VERSION_MAJOR, GAIT_VERSION_MINOR, GAIT_VERSION_PATCH)
-#define GAIT_VERSION_STRING "0.4.0"
+#define GAIT_VERSION_STRING "0.5.0"
 
 /* ---- export macro ------------------------------------------------------- */
 
@@ -648,10 +648,34 @@ typedef enum gait_foot_phase {
   GAIT_FOOT_PHASE_FORCE_32 = 0x7fffffff
 } gait_foot_phase;
 
+/* Which part of a foot touches the ground. */
+typedef enum gait_foot_contact {
+  GAIT_FOOT_CONTACT_NONE = 0, /* Flying: in the air */
+  GAIT_FOOT_CONTACT_HEEL = 1, /* Landing: the heel has struck; settling onto the lock */
+  GAIT_FOOT_CONTACT_FOOT = 2, /* Supporting: the whole foot, pinned at the ankle's lock */
+  GAIT_FOOT_CONTACT_TOE = 3,  /* Departing: the heel rises, the foot pivots on its toe */
+  GAIT_FOOT_CONTACT_FORCE_32 = 0x7fffffff
+} gait_foot_contact;
+
 typedef struct gait_foot_state {
   gait_foot_phase phase;
-  int32_t locked;           /* 1 = planted in the world at lock_position */
-  float lock_position[3];   /* world (m); meaningful when locked */
+  /* 1 = pinned to the world this tick, and only then: Supporting with the
+   * ankle on its lock, or Departing with the toe where it was planted and
+   * still down (within 1 mm of lock_position horizontally, at most 1 cm
+   * above its planted height). A lock out of the leg's reach, a toe that
+   * gives way or has lifted, the baselines, the level of detail without
+   * leg repair, and a walking character's feet after a teleport until
+   * their next plant: 0. */
+  int32_t locked;
+  gait_foot_contact contact_part;
+  /* 0..1, continuous: 0 Flying, rising over Landing, 1 Supporting, falling
+   * over Departing as the animation lifts the toe (0 when Flying starts),
+   * for an engine that blends its own foot IK. */
+  float contact;
+  /* The contact point on the ground (world, m, y = 0): under the ankle's
+   * lock (HEEL, FOOT) or the planted toe (TOE). Valid when locked; while in
+   * contact but not pinned, the point under the posed ankle or toe. */
+  float lock_position[3];
   float ankle_position[3];  /* world (m), after repair */
   float ik_residual;        /* m the ankle misses its goal by */
 } gait_foot_state;
@@ -693,7 +717,9 @@ GAIT_API gait_result gait_controller_get_asset(const gait_controller* controller
 GAIT_API gait_result gait_controller_reset(gait_controller* controller, gait_error* err);
 
 /* Moves the character (walking or not) to `position` facing `heading`
- * without walking there; the feet unlock. Errors: INVALID_ARGUMENT (NULL,
+ * without walking there; the feet unlock. A walking character's feet follow
+ * their animation until each plants again (its next Supporting); a standing
+ * one's plant at once where it now stands. Errors: INVALID_ARGUMENT (NULL,
  * non-finite; nothing changes). */
 GAIT_API gait_result gait_controller_teleport(gait_controller* controller, gait_vec2 position,
                                               float heading, gait_error* err);

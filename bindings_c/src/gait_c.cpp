@@ -1055,6 +1055,8 @@ GAIT_API gait_result gait_controller_get_state(const gait_controller* controller
       const gait::FootState& f = c.foot(static_cast<gait::Side>(i));
       s.feet[i].phase = static_cast<gait_foot_phase>(static_cast<int>(f.phase));
       s.feet[i].locked = f.locked ? 1 : 0;
+      s.feet[i].contact_part = static_cast<gait_foot_contact>(static_cast<int>(f.contact_part));
+      s.feet[i].contact = f.contact;
       to_c(f.lock_position, s.feet[i].lock_position);
       to_c(f.ankle_position, s.feet[i].ankle_position);
       s.feet[i].ik_residual = f.ik_residual;

@@ -155,16 +155,33 @@ static float walk_to(const gait_asset* asset, gait_vec2 target, float max_second
     for (side = 0; side < 2; ++side) {
       const gait_foot_state* ft = &s.feet[side];
       CHECK(ft->phase >= GAIT_FOOT_PHASE_FLYING && ft->phase <= GAIT_FOOT_PHASE_DEPARTING);
-      /* A lock stays put while the foot stays locked. */
+      /* What touches and how much, by phase. */
+      CHECK(ft->contact >= 0.0f && ft->contact <= 1.0f);
+      CHECK(ft->contact_part == (ft->phase == GAIT_FOOT_PHASE_FLYING    ? GAIT_FOOT_CONTACT_NONE
+                                 : ft->phase == GAIT_FOOT_PHASE_LANDING ? GAIT_FOOT_CONTACT_HEEL
+                                 : ft->phase == GAIT_FOOT_PHASE_SUPPORTING
+                                     ? GAIT_FOOT_CONTACT_FOOT
+                                     : GAIT_FOOT_CONTACT_TOE));
+      if (ft->phase == GAIT_FOOT_PHASE_FLYING) CHECK(ft->contact == 0.0f);
+      if (ft->phase == GAIT_FOOT_PHASE_SUPPORTING) CHECK(ft->contact == 1.0f);
+      /* Only the whole foot (Supporting) or the toe (Departing) is pinned,
+       * at a point on the ground, which stays put while the same part
+       * holds it. */
+      if (ft->locked) {
+        CHECK((ft->phase == GAIT_FOOT_PHASE_SUPPORTING &&
+               ft->contact_part == GAIT_FOOT_CONTACT_FOOT) ||
+              (ft->phase == GAIT_FOOT_PHASE_DEPARTING &&
+               ft->contact_part == GAIT_FOOT_CONTACT_TOE));
+        CHECK(ft->lock_position[1] == 0.0f);
+      }
       if (ft->locked && prev.feet[side].locked &&
+          ft->contact_part == prev.feet[side].contact_part &&
           memcmp(ft->lock_position, prev.feet[side].lock_position, sizeof ft->lock_position) != 0)
         lock_moved = 1;
-      /* A Supporting foot is on its lock, up to what IK reports missing. */
+      /* A pinned Supporting ankle is right above its lock. */
       if (ft->locked && ft->phase == GAIT_FOOT_PHASE_SUPPORTING) {
-        const float dx = ft->ankle_position[0] - ft->lock_position[0];
-        const float dy = ft->ankle_position[1] - ft->lock_position[1];
-        const float dz = ft->ankle_position[2] - ft->lock_position[2];
-        const float miss = sqrtf(dx * dx + dy * dy + dz * dz) - ft->ik_residual;
+        const float miss = hypotf(ft->ankle_position[0] - ft->lock_position[0],
+                                  ft->ankle_position[2] - ft->lock_position[2]);
         if (miss > slide) slide = miss;
         ++supporting;
       }

@@ -73,7 +73,8 @@ int controller_outputs_finite(const gait_controller* c) {
     return 0;
   for (i = 0; i < 2; ++i)
     if (!all_finite(s.feet[i].lock_position, 3) || !all_finite(s.feet[i].ankle_position, 3) ||
-        !isfinite(s.feet[i].ik_residual))
+        !isfinite(s.feet[i].ik_residual) ||
+        !(s.feet[i].contact >= 0.0f && s.feet[i].contact <= 1.0f))
       return 0;
   return 1;
 }

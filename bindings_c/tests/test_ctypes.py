@@ -141,7 +141,8 @@ FOOT_EVENT_PLANT = 0
 
 
 class FootState(C.Structure):
-    _fields_ = [("phase", C.c_int), ("locked", C.c_int32), ("lock_position", C.c_float * 3),
+    _fields_ = [("phase", C.c_int), ("locked", C.c_int32), ("contact_part", C.c_int),
+                ("contact", C.c_float), ("lock_position", C.c_float * 3),
                 ("ankle_position", C.c_float * 3), ("ik_residual", C.c_float)]
 
 

@@ -206,8 +206,13 @@ void App::draw_overlays_3d() {
   }
   for (int side = 0; side < kSideCount; ++side) {
     const FootState& f = c.foot(static_cast<Side>(side));
+    // The pin stands on the contact point, up to the ankle that holds it
+    // (the whole foot) or a toe's height (the toe).
     if (overlays_.locks && f.locked)
-      renderer_.draw_capsule(Vec3(f.lock_position.x, 0.0f, f.lock_position.z), f.lock_position,
+      renderer_.draw_capsule(f.lock_position,
+                             f.contact_part == FootContact::kFoot
+                                 ? f.ankle_position
+                                 : f.lock_position + Vec3(0.0f, 0.05f * s, 0.0f),
                              0.01f * s, Vec4(1.0f, 0.92f, 0.3f, 1.0f));
     if (overlays_.ik) renderer_.draw_sphere(f.ankle_position, 0.035f * s, phase_color(f.phase));
   }
@@ -425,7 +430,8 @@ void App::draw_hud() {
       const FootState& f = c.foot(static_cast<Side>(side));
       ImGui::TextDisabled("%s foot", side_name(static_cast<Side>(side)));
       ImGui::SameLine(90);
-      ImGui::TextColored(to_imvec(phase_color(f.phase)), "%s%s", foot_phase_name(f.phase),
+      ImGui::TextColored(to_imvec(phase_color(f.phase)), "%s, %s %.2f%s", foot_phase_name(f.phase),
+                         foot_contact_name(f.contact_part), f.contact,
                          f.locked ? " (locked)" : "");
     }
   }

@@ -284,6 +284,9 @@ nlohmann::json WalkSession::state_json() const {
     feet.push_back({{"side", side_name(static_cast<Side>(s))},
                     {"phase", foot_phase_name(f.phase)},
                     {"locked", f.locked},
+                    {"contact_part", foot_contact_name(f.contact_part)},
+                    {"contact", f.contact},
+                    {"lock", {f.lock_position.x, f.lock_position.y, f.lock_position.z}},
                     {"ankle", {f.ankle_position.x, f.ankle_position.y, f.ankle_position.z}}});
   }
   j["feet"] = feet;

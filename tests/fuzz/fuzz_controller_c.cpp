@@ -105,8 +105,10 @@ Observed observe(const gait_controller* c, const Harness& h, const char* where) 
           "cycle_phase outside [0, frame_count)", w + ": " + std::to_string(s.cycle_phase));
   for (const gait_foot_state& f : s.feet)
     require(finite_n(f.ankle_position, 3) && finite_n(f.lock_position, 3) &&
-                finite(f.ik_residual) && f.ik_residual >= 0.0f,
-            "non-finite foot state", w);
+                finite(f.ik_residual) && f.ik_residual >= 0.0f && f.contact >= 0.0f &&
+                f.contact <= 1.0f && f.contact_part >= GAIT_FOOT_CONTACT_NONE &&
+                f.contact_part <= GAIT_FOOT_CONTACT_TOE,
+            "bad foot state", w);
   require(finite_n(o.root.translation, 3) && finite_n(o.root.rotation, 4) &&
               finite_n(o.root.scale, 3),
           "non-finite root", w);

@@ -21,6 +21,8 @@ inline void check_controller(const Controller& c, const char* where) {
     require(finite(f.ankle_position), "non-finite ankle position", w);
     require(!f.locked || finite(f.lock_position), "non-finite lock position", w);
     require(std::isfinite(f.ik_residual) && f.ik_residual >= 0.0f, "bad ik residual", w);
+    require(f.contact >= 0.0f && f.contact <= 1.0f, "contact weight outside [0, 1]", w);
+    require(!f.locked || f.lock_position.y == 0.0f, "a lock off the ground", w);
   }
   const DeformParams& p = c.params();
   require(std::isfinite(p.turn) && std::isfinite(p.stride) && std::isfinite(p.facing) &&

@@ -65,6 +65,8 @@ void expect_same_outputs(const Controller& a, const Controller& b, int tick) {
     const FootState& fb = b.foot(static_cast<Side>(s));
     ASSERT_EQ(fa.phase, fb.phase) << tick;
     ASSERT_EQ(fa.locked, fb.locked) << tick;
+    ASSERT_EQ(fa.contact_part, fb.contact_part) << tick;
+    ASSERT_TRUE(same_bytes(fa.contact, fb.contact)) << tick;
     ASSERT_TRUE(same_bytes(fa.lock_position, fb.lock_position)) << tick;
     ASSERT_TRUE(same_bytes(fa.ankle_position, fb.ankle_position)) << tick;
     ASSERT_TRUE(same_bytes(fa.ik_residual, fb.ik_residual)) << tick;

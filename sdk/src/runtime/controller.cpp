@@ -20,6 +20,24 @@ float approach(float value, float target, float alpha, float max_step) {
 
 bool finite2(const Vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 
+float smoothstep01(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  return x * x * (3.0f - 2.0f * x);
+}
+
+float horizontal_distance(const Vec3& a, const Vec3& b) {
+  return glm::length(Vec2(a.x - b.x, a.z - b.z));
+}
+
+Vec3 on_ground(const Vec3& p) { return {p.x, 0.0f, p.z}; }
+
+// Departing's contact weight falls as the source lifts its toe: from
+// FootState::kToeOnGround above its height at the start of Departing to
+// kToeOffGround, and over the last 30 % of the phase in any case, so that
+// it is 0 when Flying starts.
+constexpr float kToeOffGround = 0.04f;
+constexpr float kContactForceFrom = 0.7f;
+
 }  // namespace
 
 Status validate(const ControllerSettings& s) {
@@ -104,6 +122,7 @@ void Controller::reset() {
   state_ = LocomotionState::kStanding;
   for (bool& l : locked_) l = false;
   for (bool& h : held_) h = false;
+  for (bool& f : unplanted_) f = false;
   clear_repair();
   since_query_ = 1e9f;
   has_stop_target_ = false;
@@ -122,6 +141,13 @@ Status Controller::teleport(Vec2 position, float heading) {
   path_.heading = wrap_angle(heading - params_.facing - sample_root(asset_->cycle(), u_).yaw);
   for (bool& l : locked_) l = false;
   for (bool& h : held_) h = false;
+  // A walking character's feet lock only when they plant again: a foot on
+  // the ground follows its animation until it lifts (the ground it was
+  // planted on is gone). A standing one is put down on both feet where it
+  // now stands, as an engine spawns a character: unlocked, its first steps
+  // would slide the support foot with its animation (up to 21 cm in the
+  // path suite's strafes, which start with a teleport from a stand).
+  for (bool& f : unplanted_) f = state_ != LocomotionState::kStanding;
   clear_repair();
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
@@ -430,10 +456,12 @@ unsigned Controller::update_phases() {
   unsigned planting = 0;
   for (int s = 0; s < kSideCount; ++s) {
     const PhaseState ph = phases_[s] = phase_state(*asset_, static_cast<Side>(s), u_);
-    if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding)
+    if (ph.phase == FootPhase::kFlying || ph.phase == FootPhase::kLanding) {
       locked_[s] = false;
-    else if (!locked_[s])
+      unplanted_[s] = false;  // it plants at its next Supporting
+    } else if (!locked_[s] && !unplanted_[s]) {
       planting |= 1u << s;
+    }
     if (ph.phase == FootPhase::kFlying) held_[s] = false;
   }
   return planting;
@@ -571,6 +599,61 @@ float Controller::chest_heading() const {
   return std::atan2(f.x, f.z);
 }
 
+void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local, bool may_pin) {
+  const Side side = static_cast<Side>(s);
+  const LegJoints& l = asset_->cycle().legs.legs[s];
+  const int tip = asset_->leg(side).tip;
+  FootState& fs = feet_[s];
+  fs.phase = ph.phase;
+  fs.ankle_position = transform_point(root_, model_[l.foot].translation);
+  const Vec3 toe =
+      tip != kNoJoint ? transform_point(root_, model_[tip].translation) : fs.ankle_position;
+  const FootLock& lock = locks_[s];
+  const bool toe_was_pinned = fs.locked && fs.contact_part == FootContact::kToe;
+  fs.locked = false;
+  switch (ph.phase) {
+    case FootPhase::kFlying:
+      // In the air; the contact point stays where the toe left the ground.
+      fs.contact_part = FootContact::kNone;
+      fs.contact = 0.0f;
+      break;
+    case FootPhase::kLanding:
+      // Settling onto the lock: as far as the repair has blended it there.
+      fs.contact_part = FootContact::kHeel;
+      fs.contact = smoothstep01(ph.progress);
+      fs.lock_position = on_ground(fs.ankle_position);
+      break;
+    case FootPhase::kSupporting:
+      fs.contact_part = FootContact::kFoot;
+      fs.contact = 1.0f;
+      fs.locked =
+          may_pin && glm::length(fs.ankle_position - lock.position) <= FootState::kPinTolerance;
+      fs.lock_position = on_ground(fs.locked ? lock.position : fs.ankle_position);
+      break;
+    case FootPhase::kDeparting: {
+      fs.contact_part = FootContact::kToe;
+      // The source's toe lift since Departing began (root space heights).
+      const float depart = static_cast<float>(asset_->timeline(side).depart_start);
+      const int toe_joint = tip != kNoJoint ? tip : l.foot;
+      const float lift = fk_model_at(toe_joint, u_).translation.y -
+                         fk_model_at(toe_joint, depart).translation.y;
+      const float lifted = smoothstep01((lift - FootState::kToeOnGround) /
+                                        (kToeOffGround - FootState::kToeOnGround));
+      const float forced =
+          smoothstep01((ph.progress - kContactForceFrom) / (1.0f - kContactForceFrom));
+      fs.contact = (1.0f - lifted) * (1.0f - forced);
+      // Pinned while the posed toe is where it was planted and still down.
+      const Vec3 planted = lock.position + lock.rotation * tip_local;
+      fs.locked = may_pin && horizontal_distance(toe, planted) <= FootState::kPinTolerance &&
+                  toe.y - planted.y <= FootState::kToeOnGround;
+      // (A pin's point is the one it began with: `planted` comes from the
+      // posed toe's offset in the foot, which varies by float round-off.)
+      if (!(fs.locked && toe_was_pinned)) fs.lock_position = on_ground(fs.locked ? planted : toe);
+      break;
+    }
+  }
+}
+
 void Controller::pose_body() {
   const Cycle& c = asset_->cycle();
   const int j = c.joint_count();
@@ -639,14 +722,10 @@ void Controller::pose_body() {
   }
   if (settings_.mode != ControllerMode::kGait || !repair_legs_now()) {
     // Baselines, and the level of detail without leg repair: the feet are
-    // whatever the (deformed) animation does.
+    // whatever the (deformed) animation does, and nothing is pinned.
     for (int s = 0; s < kSideCount; ++s) {
-      const LegJoints& l = c.legs.legs[s];
-      FootState& fs = feet_[s];
-      fs.phase = in[s].phase.phase;
-      fs.locked = false;
-      fs.ankle_position = transform_point(root_, model_[l.foot].translation);
-      fs.ik_residual = 0.0f;
+      report_foot(s, in[s].phase, in[s].tip_local, false);
+      feet_[s].ik_residual = 0.0f;
     }
     // No leg clearance without the repair: a foot that plants meanwhile
     // plants where its animation is.
@@ -719,13 +798,8 @@ void Controller::pose_body() {
   write.scratch = scratch;
   if (!write.run().ok()) return;  // the spans and layout are the sampler's: cannot fail
   for (int s = 0; s < kSideCount; ++s) {
-    const LegJoints& l = c.legs.legs[s];
-    FootState& fs = feet_[s];
-    fs.phase = in[s].phase.phase;
-    fs.locked = locked_[s];
-    fs.lock_position = locks_[s].position;
-    fs.ankle_position = transform_point(root_, model_[l.foot].translation);
-    fs.ik_residual = rep.leg[s].residual;
+    report_foot(s, in[s].phase, in[s].tip_local, locked_[s]);
+    feet_[s].ik_residual = rep.leg[s].residual;
     // The repair this foot has now, carried into the air when it lifts:
     // horizontal (its height and orientation are the animation's by then,
     // and an offset down would take the swing into the ground).

@@ -35,6 +35,16 @@ const char* foot_event_name(FootEventType t) {
   return "unknown";
 }
 
+const char* foot_contact_name(FootContact c) {
+  switch (c) {
+    case FootContact::kNone: return "none";
+    case FootContact::kHeel: return "heel";
+    case FootContact::kFoot: return "foot";
+    case FootContact::kToe: return "toe";
+  }
+  return "unknown";
+}
+
 // ---- memory ------------------------------------------------------------------
 
 Controller::Controller(std::pmr::memory_resource* memory)

@@ -61,6 +61,7 @@ template <> constexpr int kEnumCount<FootPhase> = 4;
 template <> constexpr int kEnumCount<FootEventType> = 2;
 template <> constexpr int kEnumCount<Side> = 2;
 template <> constexpr int kEnumCount<TurnSide> = 3;
+template <> constexpr int kEnumCount<FootContact> = 4;
 
 // The structs of the state, field by field (a visitor V has operator() for
 // float, int, bool, the enums above, and these).
@@ -76,7 +77,8 @@ template <class V> void fields(V& v, Outcome& x) {
 }
 template <class V> void fields(V& v, PhaseState& x) { v(x.phase); v(x.progress); v(x.frames_to_support); }
 template <class V> void fields(V& v, FootState& x) {
-  v(x.phase); v(x.locked); v(x.lock_position); v(x.ankle_position); v(x.ik_residual);
+  v(x.phase); v(x.locked); v(x.contact_part); v(x.contact); v(x.lock_position);
+  v(x.ankle_position); v(x.ik_residual);
 }
 template <class V> void fields(V& v, RootDelta& x) { v(x.translation); v(x.yaw); }
 template <class V> void fields(V& v, FootEvent& x) {
@@ -273,6 +275,7 @@ void Controller::visit_state(Visitor& v) {
   // last pose.
   for (bool& l : locked_) v(l);
   for (bool& h : held_) v(h);
+  for (bool& f : unplanted_) v(f);
   for (FootLock& l : locks_) v(l);
   for (PhaseState& p : phases_) v(p);
   v(phases_u_);

@@ -12,7 +12,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 
-find_package(gait 0.4 REQUIRED CONFIG)
+find_package(gait 0.5 REQUIRED CONFIG)
 message(STATUS "consumer: gait ${gait_VERSION} from ${gait_DIR}")
 foreach(t gait::core gait::runtime gait::offline)
   if(NOT TARGET ${t})
@@ -45,7 +45,7 @@ add_library(consumer_headers OBJECT "${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp
 target_link_libraries(consumer_headers PRIVATE gait::offline)
 
 if(GAIT_EXPECT_C)
-  find_package(gait 0.4 REQUIRED CONFIG COMPONENTS c c_static)
+  find_package(gait 0.5 REQUIRED CONFIG COMPONENTS c c_static)
 
   # C against the shared library through the CMake package.
   add_executable(consumer_c consumer.c)

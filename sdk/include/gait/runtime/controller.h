@@ -94,12 +94,43 @@ Status validate(const ControllerSettings& settings);
 
 enum class LocomotionState { kWalking, kStopping, kStanding };
 
+// Which part of a foot touches the ground (FootState::contact_part).
+enum class FootContact : uint8_t {
+  kNone = 0,  // Flying: in the air
+  kHeel = 1,  // Landing: the heel has struck and the foot settles onto its lock
+  kFoot = 2,  // Supporting: the whole foot, pinned at the ankle's lock
+  kToe = 3,   // Departing: the heel rises and the foot pivots on its toe
+};
+const char* foot_contact_name(FootContact c);  // "none", "heel", "foot", "toe"
+
 struct FootState {
   FootPhase phase = FootPhase::kFlying;
-  bool locked = false;        // planted in the world
-  Vec3 lock_position{0.0f};   // world, valid when locked
+  // Pinned to the world this tick, and only then: Supporting with the posed
+  // ankle within kPinTolerance of its lock, or Departing with the posed toe
+  // within kPinTolerance (horizontally) of where it was planted and no more
+  // than kToeOnGround above it.
+  // A foot whose lock is out of the leg's reach, a toe that gives way to
+  // keep the legs apart or has lifted, the baselines and the level of
+  // detail without leg repair are not locked, nor, after a teleport() while
+  // walking, a foot until it plants again (its next Supporting).
+  bool locked = false;
+  FootContact contact_part = FootContact::kNone;
+  // How much the foot bears on the ground, 0..1, continuous through the
+  // phases, for an engine that blends its own foot IK: 0 Flying; rising
+  // over Landing as the foot settles onto its lock (the repair's own
+  // blend); 1 Supporting; falling over Departing as the animation lifts
+  // the toe (from kToeOnGround above its height when Departing began to
+  // 4 cm), and 0 by the end of the phase in any case.
+  float contact = 0.0f;
+  // The contact point on the ground (world, y = 0): under the ankle's lock
+  // (heel and whole foot), under the planted toe (toe); valid when locked,
+  // and while in contact but not pinned the point under the posed ankle or
+  // toe. A plant event's position is the heel's; a lift event's the toe's.
+  Vec3 lock_position{0.0f};
   Vec3 ankle_position{0.0f};  // world, after repair
   float ik_residual = 0.0f;   // m the ankle misses its goal by
+  static constexpr float kPinTolerance = 0.001f;  // m
+  static constexpr float kToeOnGround = 0.01f;    // m
 };
 
 // Which way a large change of direction turns (Controller::set_turn_side).
@@ -202,7 +233,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 3;
+inline constexpr uint32_t kControllerStateVersion = 4;
 
 class Controller {
  public:
@@ -297,7 +328,10 @@ class Controller {
 
   // Back to the start: standing at the origin facing +Z.
   void reset();
-  // Moves the character (standing or not) without walking there; feet unlock.
+  // Moves the character (standing or not) without walking there. The feet
+  // unlock. A walking (or stopping) character's stay unlocked, following
+  // their animation, until each plants again at its next Supporting; a
+  // standing one's plant at once where it now stands.
   Status teleport(Vec2 position, float heading);
 
   // Where the character really is (world x, z), for an engine that moves
@@ -352,6 +386,11 @@ class Controller {
   // event reports it.
   FootLock landing_lock(Side s, PathState body, float u, float ahead) const;
   FootLock landing_lock(Side s, const PhaseState& ph) const;
+  // feet_[s] from the posed foot (model_, root_) in phase `ph`: what
+  // touches, how much, and whether it is pinned (only with `may_pin`: a
+  // repaired foot that holds a lock). `tip_local` is the toe in the foot's
+  // frame (FootGoalInput::tip_local).
+  void report_foot(int s, const PhaseState& ph, const Vec3& tip_local, bool may_pin);
   void compute_pose();  // pose_body(), then the upper body's twist
   void pose_body();     // the sampled pose and the repaired legs
   // Orientation warping of the upper body: where the quality space has no
@@ -396,6 +435,9 @@ class Controller {
   // which is at rest while standing.
   bool held_[kSideCount] = {false, false};
   FootLock locks_[kSideCount];
+  // teleport(): the foot does not lock until it has been Flying or Landing
+  // (its next plant).
+  bool unplanted_[kSideCount] = {false, false};
   // The feet's phases at u = phases_u_, from update_locks(), for compute_pose().
   PhaseState phases_[kSideCount];
   float phases_u_ = -1.0f;
