@@ -1,7 +1,8 @@
 // Steering as a game asks for it, on every clip with its default bake: the
 // body faces the heading asked, changes of direction settle quickly and turn
 // the caller's way, a speed slower than the slowest walk stands instead of
-// walking faster, and the steering report says what was given.
+// walking faster, the steering report says what was given, and the feet's
+// state what the posed feet do.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "clip_cases.h"
+#include "foot_truth.h"
 #include "gait/core/math.h"
 #include "gait/runtime/controller.h"
 #include "gait/runtime/param_index.h"
@@ -47,6 +49,7 @@ class Steering : public testing::TestWithParam<ClipCase> {
   void AReversalTurnsTheCallersWay();
   void NeverWalksFasterThanAsked();
   void TheReportSaysWhatWasGiven();
+  void TheFeetSayWhatTheyDo();
 };
 
 Vec2 along(float heading, float speed) { return speed * Vec2(std::sin(heading), std::cos(heading)); }
@@ -255,6 +258,24 @@ void Steering::TheReportSaysWhatWasGiven() {
   EXPECT_NEAR(r.steering.given_speed, 0.6f, 0.03f);
 }
 
+// Through a strafe, sharp turns, a stop and a start (test::check_foot_truth):
+// a foot reported locked is pinned where it says, and most of the time a
+// foot on the ground is.
+void Steering::TheFeetSayWhatTheyDo() {
+  auto c = make();
+  ASSERT_NE(c, nullptr);
+  const test::FootTruth t = test::check_foot_truth(*c);
+  EXPECT_EQ(t.violation, "");
+  EXPECT_LE(t.worst_drift_m, 2.0f * FootState::kPinTolerance);
+  EXPECT_GE(t.supporting_locked, 0.9 * t.supporting)
+      << t.supporting_locked << " of " << t.supporting;
+  EXPECT_GT(t.toe_locked, 0);
+  std::printf("[ measure ] %s pinned: %d of %d Supporting and %d of %d Departing foot-ticks; "
+              "a pinned part moved at most %.3f mm\n",
+              GetParam().name.c_str(), t.supporting_locked, t.supporting, t.toe_locked,
+              t.departing, 1000.0f * t.worst_drift_m);
+}
+
 TEST_P(Steering, AsAGameAsksForIt) {
   GAIT_REQUIRE_CASE_DATA(GetParam());
   ASSERT_NE(index_, nullptr);
@@ -281,6 +302,10 @@ TEST_P(Steering, AsAGameAsksForIt) {
   {
     SCOPED_TRACE("TheReportSaysWhatWasGiven");
     TheReportSaysWhatWasGiven();
+  }
+  {
+    SCOPED_TRACE("TheFeetSayWhatTheyDo");
+    TheFeetSayWhatTheyDo();
   }
 }
 

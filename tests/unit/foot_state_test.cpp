@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "gait/runtime/controller.h"
+#include "foot_truth.h"
 #include "test_support.h"
 #include "walker_fixture.h"
 
@@ -33,102 +35,25 @@ std::unique_ptr<Controller> make(const ControllerSettings& s = {}) {
   return c.ok() ? std::move(c).value() : nullptr;
 }
 
-Vec3 world_joint(const Controller& c, int j) {
-  return transform_point(c.root_transform(), c.model_pose()[static_cast<size_t>(j)].translation);
-}
-
 float horizontal(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
-
-FootContact part_of(FootPhase p) {
-  switch (p) {
-    case FootPhase::kFlying: return FootContact::kNone;
-    case FootPhase::kLanding: return FootContact::kHeel;
-    case FootPhase::kSupporting: return FootContact::kFoot;
-    case FootPhase::kDeparting: return FootContact::kToe;
-  }
-  return FootContact::kNone;
-}
-
-// The commands of a walk that strafes, turns sharply, stops and starts
-// again, at tick i (velocity, facing).
-void command(int i, Vec2* v, float* facing) {
-  const float t = static_cast<float>(i) * kDt;
-  if (t < 3.0f) {  // straight
-    *v = Vec2(0.0f, 1.2f);
-    *facing = 0.0f;
-  } else if (t < 6.0f) {  // sideways, facing ahead
-    *v = Vec2(0.9f, 0.0f);
-    *facing = 0.0f;
-  } else if (t < 9.0f) {  // sharp turns, back and forth
-    const float a = (static_cast<int>(t * 1.5f) % 2 ? 1.0f : -1.0f) * 1.8f;
-    *v = 1.1f * Vec2(std::sin(a), std::cos(a));
-    *facing = a;
-  } else if (t < 10.5f) {  // a stop
-    *v = Vec2(0.0f);
-    *facing = 0.0f;
-  } else {  // and off again, slowly, at an angle
-    *v = 0.6f * Vec2(std::sin(2.4f), std::cos(2.4f));
-    *facing = 1.0f;
-  }
-}
 
 TEST(FootState, LockedOnlyWhileTheFootOrItsToeIsPinned) {
   ASSERT_NE(walker_index(), nullptr);
   auto c = make();
   ASSERT_NE(c, nullptr);
-  const MotionAsset& a = c->asset();
-  int supporting = 0, supporting_locked = 0, toe_locked = 0;
-  float worst_drift = 0.0f;
-  // Where the pinned part was when the current pin began.
-  Vec3 pinned_at[kSideCount];
-  bool was_pinned[kSideCount] = {false, false};
-  FootContact pinned_part[kSideCount] = {FootContact::kNone, FootContact::kNone};
-  for (int i = 0; i < 60 * 14; ++i) {
-    Vec2 v;
-    float facing;
-    command(i, &v, &facing);
-    ASSERT_TRUE(c->tick(kDt, v, facing).ok());
-    for (int s = 0; s < kSideCount; ++s) {
-      const Side side = static_cast<Side>(s);
-      const FootState& f = c->foot(side);
-      SCOPED_TRACE(testing::Message() << "tick " << i << ", foot " << s << ", "
-                                      << foot_phase_name(f.phase));
-      ASSERT_EQ(f.contact_part, part_of(f.phase));
-      ASSERT_GE(f.contact, 0.0f);
-      ASSERT_LE(f.contact, 1.0f);
-      if (f.phase == FootPhase::kFlying) ASSERT_EQ(f.contact, 0.0f);
-      if (f.phase == FootPhase::kSupporting) {
-        ASSERT_EQ(f.contact, 1.0f);
-        ++supporting;
-        supporting_locked += f.locked ? 1 : 0;
-      }
-      if (f.phase == FootPhase::kDeparting && f.locked) ++toe_locked;
-      if (!f.locked) {
-        was_pinned[s] = false;
-        continue;
-      }
-      // A pinned foot is held by its whole foot or its toe, at a point on
-      // the ground under the part that holds it.
-      ASSERT_TRUE(f.phase == FootPhase::kSupporting || f.phase == FootPhase::kDeparting);
-      ASSERT_EQ(f.lock_position.y, 0.0f);
-      const int tip = a.leg(side).tip != kNoJoint ? a.leg(side).tip : a.cycle().legs.leg(side).foot;
-      const Vec3 part = f.contact_part == FootContact::kToe ? world_joint(*c, tip) : f.ankle_position;
-      ASSERT_LE(horizontal(part, f.lock_position), FootState::kPinTolerance);
-      // ... and that part does not move in the world while it is pinned.
-      if (!was_pinned[s] || pinned_part[s] != f.contact_part) {
-        pinned_at[s] = part;
-        pinned_part[s] = f.contact_part;
-        was_pinned[s] = true;
-      }
-      worst_drift = std::max(worst_drift, horizontal(part, pinned_at[s]));
-    }
-  }
-  EXPECT_LE(worst_drift, 2.0f * FootState::kPinTolerance)
+  const test::FootTruth t = test::check_foot_truth(*c);
+  EXPECT_EQ(t.violation, "");
+  EXPECT_LE(t.worst_drift_m, 2.0f * FootState::kPinTolerance)
       << "a part reported pinned moved in the world";
   // The flag is not simply off: nearly every Supporting tick is pinned, and
   // toes are held into Departing.
-  EXPECT_GE(supporting_locked, 0.95 * supporting) << supporting_locked << " of " << supporting;
-  EXPECT_GT(toe_locked, 20);
+  EXPECT_GE(t.supporting_locked, 0.95 * t.supporting)
+      << t.supporting_locked << " of " << t.supporting;
+  EXPECT_GT(t.toe_locked, 20);
+  std::printf("[ measure ] pinned: %d of %d Supporting and %d of %d Departing foot-ticks; "
+              "a pinned part moved at most %.3f mm\n",
+              t.supporting_locked, t.supporting, t.toe_locked, t.departing,
+              1000.0f * t.worst_drift_m);
 }
 
 TEST(FootState, ContactWeightRisesOverLandingAndFallsOverDeparting) {
@@ -185,7 +110,7 @@ TEST(FootState, BaselinesAndTheLevelOfDetailWithoutRepairPinNothing) {
       for (int s = 0; s < kSideCount; ++s) {
         const FootState& f = c->foot(static_cast<Side>(s));
         ASSERT_FALSE(f.locked) << "tick " << i;
-        ASSERT_EQ(f.contact_part, part_of(f.phase));
+        ASSERT_EQ(f.contact_part, test::contact_part_of(f.phase));
         if (f.phase == FootPhase::kSupporting) {
           ASSERT_EQ(f.contact, 1.0f);
           ++supporting;
