@@ -606,8 +606,6 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
   FootState& fs = feet_[s];
   fs.phase = ph.phase;
   fs.ankle_position = transform_point(root_, model_[l.foot].translation);
-  const Vec3 toe =
-      tip != kNoJoint ? transform_point(root_, model_[tip].translation) : fs.ankle_position;
   const FootLock& lock = locks_[s];
   const bool toe_was_pinned = fs.locked && fs.contact_part == FootContact::kToe;
   fs.locked = false;
@@ -632,17 +630,24 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
       break;
     case FootPhase::kDeparting: {
       fs.contact_part = FootContact::kToe;
-      // The source's toe lift since Departing began (root space heights).
-      const float depart = static_cast<float>(asset_->timeline(side).depart_start);
+      // The source's toe lift since Departing began (root-space heights,
+      // between the frames around u_).
       const int toe_joint = tip != kNoJoint ? tip : l.foot;
-      const float lift = fk_model_at(toe_joint, u_).translation.y -
-                         fk_model_at(toe_joint, depart).translation.y;
+      const int n = asset_->cycle().frame_count;
+      const float w = wrap_frames(u_, static_cast<float>(n));
+      const int i0 = std::min(static_cast<int>(w), n - 1);
+      const float y0 = asset_->model(i0)[toe_joint].translation.y;
+      const float y1 = asset_->model((i0 + 1) % n)[toe_joint].translation.y;
+      const float lift = y0 + (y1 - y0) * (w - static_cast<float>(i0)) -
+                         asset_->model(asset_->timeline(side).depart_start)[toe_joint].translation.y;
       const float lifted = smoothstep01((lift - FootState::kToeOnGround) /
                                         (kToeOffGround - FootState::kToeOnGround));
       const float forced =
           smoothstep01((ph.progress - kContactForceFrom) / (1.0f - kContactForceFrom));
       fs.contact = (1.0f - lifted) * (1.0f - forced);
       // Pinned while the posed toe is where it was planted and still down.
+      const Vec3 toe =
+          tip != kNoJoint ? transform_point(root_, model_[tip].translation) : fs.ankle_position;
       const Vec3 planted = lock.position + lock.rotation * tip_local;
       fs.locked = may_pin && horizontal_distance(toe, planted) <= FootState::kPinTolerance &&
                   toe.y - planted.y <= FootState::kToeOnGround;
