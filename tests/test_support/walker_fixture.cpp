@@ -36,6 +36,16 @@ std::shared_ptr<const MotionAsset> small_walker_asset() {
   return a.ok() ? small_bake(a->cycle) : nullptr;
 }
 
+const std::shared_ptr<const ParamIndex>& small_walker_index() {
+  static const std::shared_ptr<const ParamIndex> index = [] {
+    std::shared_ptr<const MotionAsset> asset = small_walker_asset();
+    if (!asset) return std::shared_ptr<const ParamIndex>();
+    Result<std::shared_ptr<const ParamIndex>> i = ParamIndex::build(asset);
+    return i.ok() ? *i : std::shared_ptr<const ParamIndex>();
+  }();
+  return index;
+}
+
 std::shared_ptr<const MotionAsset> coarse_walker_asset() {
   Result<CycleAnalysis> a = walker_analysis();
   if (!a.ok()) return nullptr;

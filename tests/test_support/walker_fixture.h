@@ -6,6 +6,7 @@
 #include "gait/offline/character.h"
 #include "gait/offline/cycle_analysis.h"
 #include "gait/runtime/motion_asset.h"
+#include "gait/runtime/param_index.h"
 
 namespace gait::test {
 
@@ -23,6 +24,9 @@ ParamBox small_box();
 std::shared_ptr<const MotionAsset> small_bake(const Cycle& cycle);
 // The built-in walker baked on small_box().
 std::shared_ptr<const MotionAsset> small_walker_asset();
+// Its index with the default options, built once per test program (the
+// controllers of a test share it); null on failure.
+const std::shared_ptr<const ParamIndex>& small_walker_index();
 // The walker baked over the default box on a coarse 9 x 9 x 5 x 3 grid, no
 // refinement (what the C tests' small bake desc asks for); null on failure.
 std::shared_ptr<const MotionAsset> coarse_walker_asset();

@@ -19,15 +19,7 @@ namespace {
 
 constexpr float kDt = 1.0f / 60.0f;
 
-const std::shared_ptr<const ParamIndex>& walker_index() {
-  static const std::shared_ptr<const ParamIndex> index = [] {
-    std::shared_ptr<const MotionAsset> asset = test::small_walker_asset();
-    if (!asset) return std::shared_ptr<const ParamIndex>();
-    Result<std::shared_ptr<const ParamIndex>> i = ParamIndex::build(asset);
-    return i.ok() ? *i : std::shared_ptr<const ParamIndex>();
-  }();
-  return index;
-}
+const std::shared_ptr<const ParamIndex>& walker_index() { return test::small_walker_index(); }
 
 std::unique_ptr<Controller> make(const ControllerSettings& s = {}) {
   Result<std::unique_ptr<Controller>> c = Controller::create(walker_index(), s);
