@@ -333,6 +333,40 @@ TEST(ControllerState, BadBlobsAreRefusedAndChangeNothing) {
     EXPECT_EQ(s.code(), StatusCode::kCorrupt) << s.to_string();
     EXPECT_EQ(save(*b), before);
   }
+  // A member outside its range, checksum matching: refused by the member's
+  // own check in the checking pass, before anything is written (the checks
+  // once judged the controller's own value there, and caught the blob's
+  // only in the assigning pass, after the members before it were written).
+  // The member is found by its bits, a value that occurs once in the blob:
+  // a foot's contact weight strictly inside (0, 1) (Landing or Departing).
+  auto out_of_range = [&](auto get, float bad, const char* words) {
+    auto d = make();
+    float w = 0.0f;
+    for (int i = 0; i < 600 && !(w > 0.0f && w < 1.0f); ++i) {
+      apply(*d, cmd.next());
+      w = d->foot(Side::kLeft).contact;
+    }
+    ASSERT_TRUE(w > 0.0f && w < 1.0f);
+    const float value = get(*d);
+    std::vector<uint8_t> blob = save(*d);
+    uint32_t bits;
+    std::memcpy(&bits, &value, 4);
+    std::vector<size_t> at;
+    for (size_t i = 40; i + 4 <= blob.size(); ++i)
+      if (std::memcmp(&blob[i], &bits, 4) == 0) at.push_back(i);
+    ASSERT_EQ(at.size(), 1u) << words << ": its bits should occur once in the blob";
+    std::memcpy(&blob[at[0]], &bad, 4);
+    uint64_t hh = 14695981039346656037ull;
+    for (size_t i = 40; i < blob.size(); ++i) hh = (hh ^ blob[i]) * 1099511628211ull;
+    std::memcpy(&blob[32], &hh, 8);
+    const std::vector<uint8_t> kept = save(*b);
+    const Status st = b->load_state(blob);
+    EXPECT_EQ(st.code(), StatusCode::kCorrupt) << st.to_string();
+    EXPECT_NE(st.message().find(words), std::string::npos) << st.message();
+    EXPECT_EQ(save(*b), kept) << words << ": a refused blob changed the controller";
+  };
+  out_of_range([](const Controller& c) { return c.foot(Side::kLeft).contact; }, 2.0f,
+               "contact weight");
   // Another index (other options: other preferences in the tree).
   std::shared_ptr<const ParamIndex> other = index_of(0.5f);
   ASSERT_NE(other, nullptr);

@@ -234,9 +234,17 @@ struct Pass {
   template <class T, class Ok>
   void operator()(T& x, Ok ok, const char* what) {
     if constexpr (std::is_same_v<V, Reader>) {
+      // The checking pass reads the value into the scratch (with assign
+      // off the Reader would leave the scratch as it was, and the check
+      // would judge the controller's own value; the bad one would then be
+      // caught only in the assigning pass, after the members before it were
+      // written).
       T scratch = x;
-      v(v.assign ? x : scratch);
-      if (v.error.empty() && !ok(v.assign ? x : scratch)) v.fail(std::string(what) + " out of range");
+      const bool assign = v.assign;
+      v.assign = true;
+      v(assign ? x : scratch);
+      v.assign = assign;
+      if (v.error.empty() && !ok(assign ? x : scratch)) v.fail(std::string(what) + " out of range");
       return;
     }
     v(x);
@@ -299,7 +307,9 @@ void Controller::visit_state(Visitor& v) {
   v.pose(local_);
   v.pose(model_);
   v(root_);
-  for (FootState& f : feet_) v(f);
+  for (FootState& f : feet_)
+    v(f, [](const FootState& x) { return x.contact >= 0.0f && x.contact <= 1.0f; },
+      "a foot's contact weight");
   // Engine integration.
   v(substep_start_);
   v(gathered_);
