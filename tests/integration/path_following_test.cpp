@@ -18,10 +18,11 @@ using test::ClipCase;
 
 class PathFollowing : public testing::TestWithParam<ClipCase> {};
 
-// The pop ticks and the mean peak joint speed of the Gait rows of the suite
-// with the controllers' index at `min_quality`.
+// The pop ticks, the mean contact skate and the mean peak joint speed of the
+// Gait rows of the suite with the controllers' index at `min_quality`.
 struct ThresholdRun {
   int pop_ticks = 0;
+  float contact_skate_mean = 0.0f;  // cm/s
   float joint_peak_mean = 0.0f;
   int arrived = 0, scenarios = 0;
 };
@@ -38,18 +39,26 @@ ThresholdRun run_at(const std::shared_ptr<const MotionAsset>& asset, float min_q
     EXPECT_TRUE(r.ok()) << r.status().to_string();
     if (!r.ok()) continue;
     out.pop_ticks += r->measures.pop_ticks;
+    out.contact_skate_mean += r->measures.foot_skate_contact_cm_s;
     out.joint_peak_mean += r->measures.joint_speed_peak_ratio;
     out.arrived += r->measures.arrived ? 1 : 0;
     ++out.scenarios;
   }
-  if (out.scenarios) out.joint_peak_mean /= static_cast<float>(out.scenarios);
+  if (out.scenarios) {
+    out.contact_skate_mean /= static_cast<float>(out.scenarios);
+    out.joint_peak_mean /= static_cast<float>(out.scenarios);
+  }
   return out;
 }
 
 // The threshold controls: the samples at quality 0.9 or more are 20-80 % of
 // those at 0.5 or more (it matters without emptying the space), and raising
-// the controllers' min quality from 0.5 to 0.9 whips the legs less (fewer
-// pop ticks, a lower peak joint speed) while every scenario still arrives.
+// the controllers' min quality from 0.5 to 0.9 gives fewer pop ticks and
+// less contact skate while every scenario still arrives. (The mean peak
+// joint speed is printed, not asserted: once the toe gives way over the end
+// of Departing, the 0.5 run has no higher peaks left for the 0.9 run to
+// remove, and on CMU 02_01 the sparser index's picks raise a few gentle
+// scenarios' peaks, as circle_r1's 0.70 -> 0.85, with no repair involved.)
 void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
   const Coverage c = compute_coverage(*asset);
   ASSERT_GE(c.by_quality.size(), 4u);
@@ -63,11 +72,12 @@ void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
   const ThresholdRun half = run_at(asset, 0.5f), high = run_at(asset, 0.9f);
   EXPECT_EQ(high.arrived, high.scenarios);
   EXPECT_LT(high.pop_ticks, half.pop_ticks);
-  EXPECT_LT(high.joint_peak_mean, half.joint_peak_mean);
-  std::printf("[ measure ] quality >= 0.9: %.0f %% of >= 0.5; pop ticks %d -> %d, joint speed "
-              "peak %.2f -> %.2f (x source) from min quality 0.5 to 0.9\n",
-              100.0f * share, half.pop_ticks, high.pop_ticks, half.joint_peak_mean,
-              high.joint_peak_mean);
+  EXPECT_LT(high.contact_skate_mean, half.contact_skate_mean);
+  std::printf("[ measure ] quality >= 0.9: %.0f %% of >= 0.5; pop ticks %d -> %d, contact skate "
+              "%.3f -> %.3f cm/s, joint speed peak %.2f -> %.2f (x source) from min quality 0.5 "
+              "to 0.9\n",
+              100.0f * share, half.pop_ticks, high.pop_ticks, half.contact_skate_mean,
+              high.contact_skate_mean, half.joint_peak_mean, high.joint_peak_mean);
 }
 
 FollowMeasures run(const std::shared_ptr<const ParamIndex>& index, const PathSpec& spec,
@@ -140,12 +150,13 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
   // Known shortfall, recorded rather than hidden (docs/limitations.md): the
   // soft-weighted skate is not 10x below B0 (the swing foot's pass near the
   // ground, the same animation for every method, dominates it).
-  // The contact point, held through Landing, Supporting and Departing:
-  // median B0/Gait 3.8-7.5 on the four clips (1.8-3.1 when the toe was
-  // released within Departing). Known shortfall: not 10x, and the strafe's
-  // is not below B0 on CMU 16_15 (docs/limitations.md).
+  // The contact point, held through Landing, Supporting and Departing: the
+  // median scenario's is at least 10x below B0 (measured 21-269x on the four
+  // clips; 3.4-7.5x while Landing let the heel slide onto the lock). Known
+  // shortfall: not in every scenario, the strafes' are 2-7x
+  // (docs/limitations.md).
   std::sort(contact_ratios.begin(), contact_ratios.end());
-  EXPECT_GE(contact_ratios[contact_ratios.size() / 2], 3.0f);
+  EXPECT_GE(contact_ratios[contact_ratios.size() / 2], 10.0f);
   check_threshold(baked->asset);
   RecordProperty("skate_10x_scenarios", skate_10x);
   RecordProperty("collision_ticks", collision_ticks);

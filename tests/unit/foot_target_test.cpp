@@ -230,7 +230,7 @@ TEST(FootTargetDeparting, WithoutAToeTheAnkleIsHeld) {
   EXPECT_LT(glm::length(f.goal(end).position - f.fk(end).position), 2e-4f);
 }
 
-TEST(FootTargetLanding, BlendsFromFkIntoTheLockSmoothly) {
+TEST(FootTargetLanding, HoldsTheHeelOverTheLockWhileItSettles) {
   // Landing spans t in [0, 1) here; the FK foot comes down and forward.
   const FootLock lock{{0.0f, 0.08f, 0.5f}, {1.0f, 0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f, 0.0f}};
   auto fk = [](float t) {
@@ -239,22 +239,44 @@ TEST(FootTargetLanding, BlendsFromFkIntoTheLockSmoothly) {
   };
   auto goal = [&](float t) {
     PhaseState ph;
-    ph.phase = t < 0.0f ? FootPhase::kFlying : t < 1.0f ? FootPhase::kLanding
-                                                         : FootPhase::kSupporting;
-    ph.progress = t < 0.0f ? 1.0f + t : t < 1.0f ? t : t - 1.0f;
+    ph.phase = t < 1.0f ? FootPhase::kLanding : FootPhase::kSupporting;
+    ph.progress = t < 1.0f ? t : t - 1.0f;
     return foot_target(ph, fk(t), fk(t).rotation, lock, Vec3(0.0f, -0.05f, 0.15f));
   };
   const float h = 1e-3f;
-  // Into Landing: on FK, with FK's velocity.
-  EXPECT_LT(glm::length(goal(0.0f).position - fk(0.0f).position), 1e-6f);
-  const Vec3 v_fk = (fk(h).position - fk(0.0f).position) / h;
-  EXPECT_LT(glm::length((goal(h).position - goal(0.0f).position) / h - v_fk), 0.01f);
-  // Into Supporting: on the lock, at rest.
+  // The heel does not slide: over the lock horizontally all through Landing
+  // (the swing brought it there, FootGoalInput::landing_offset).
+  for (float t : {0.0f, 0.2f, 0.5f, 0.8f, 0.999f}) {
+    SCOPED_TRACE(t);
+    EXPECT_LT(glm::length(horizontal(goal(t).position - lock.position)), 1e-6f);
+  }
+  // Its height comes in as FK's, with FK's vertical speed ...
+  EXPECT_NEAR(goal(0.0f).position.y, fk(0.0f).position.y, 1e-6f);
+  const float vy_fk = (fk(h).position.y - fk(0.0f).position.y) / h;
+  EXPECT_NEAR((goal(h).position.y - goal(0.0f).position.y) / h, vy_fk, 0.01f);
+  // ... and goes into Supporting on the lock, at rest, turned as the lock.
   const float left = std::nextafter(1.0f, 0.0f);
   EXPECT_LT(glm::length(goal(left).position - lock.position), 1e-5f);
   EXPECT_LT(glm::length((goal(left).position - goal(1.0f - h).position) / h), 0.01f);
   EXPECT_LT(rotation_angle(goal(left).rotation, lock.rotation), 1e-3f);
   EXPECT_EQ(goal(1.0f).position, lock.position);
+}
+
+// The swing's aim at its landing: none while the foot lifts, all of it
+// before it comes down, smooth between; repair_legs() adds it to a Flying
+// foot's FK goal.
+TEST(LandingAim, BlendsInOverTheSwingAndMovesTheFlyingGoal) {
+  EXPECT_EQ(landing_aim(0.0f), 0.0f);
+  EXPECT_EQ(landing_aim(0.5f), 0.0f);
+  EXPECT_EQ(landing_aim(0.9f), 1.0f);
+  EXPECT_EQ(landing_aim(1.0f), 1.0f);
+  float last = 0.0f;
+  for (float p = 0.0f; p <= 1.0f; p += 0.01f) {
+    const float a = landing_aim(p);
+    EXPECT_GE(a, last);
+    EXPECT_LE(a - last, 0.05f) << p;  // no step
+    last = a;
+  }
 }
 
 }  // namespace

@@ -214,8 +214,15 @@ TEST(KeepLegsApart, LegToMove) {
   EXPECT_EQ(move(P::kSupporting, P::kLanding), r);
   EXPECT_EQ(move(P::kLanding, P::kDeparting), l);
   EXPECT_EQ(move(P::kSupporting, P::kDeparting), -1);  // both planted
-  EXPECT_EQ(move(P::kFlying, P::kFlying), -1);
   EXPECT_EQ(move(P::kLanding, P::kLanding), -1);
+  // Both in the air (a flight phase): the one further into its swing, which
+  // aims at its landing.
+  FootGoalInput air[kSideCount];
+  air[l].phase = {P::kFlying, 0.1f, 0.0f};
+  air[r].phase = {P::kFlying, 0.8f, 0.0f};
+  EXPECT_EQ(leg_to_move(air), r);
+  air[l].phase.progress = 0.9f;
+  EXPECT_EQ(leg_to_move(air), l);
 }
 
 // A goal the animated leg already reaches is returned as the animation

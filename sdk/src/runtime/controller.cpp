@@ -37,6 +37,14 @@ Vec3 on_ground(const Vec3& p) { return {p.x, 0.0f, p.z}; }
 // it is 0 when Flying starts.
 constexpr float kToeOffGround = 0.04f;
 constexpr float kContactForceFrom = 0.7f;
+// Over the end of Departing (as its contact weight is forced down) the
+// held toe gives way where it would end more than this far from its
+// animated toe: a sharp turn swings the body round the toe, and the repair
+// the foot then carried into the air (15-17 cm) was undone in a few ticks.
+constexpr float kToeHoldSlack = 0.05f;  // m
+// How fast a swinging foot's clearance push is let go once its leg no
+// longer needs it.
+constexpr float kPushRelease = 0.5f;  // m/s
 
 }  // namespace
 
@@ -463,17 +471,39 @@ unsigned Controller::update_phases() {
       planting |= 1u << s;
     }
     if (ph.phase == FootPhase::kFlying) held_[s] = false;
+    // A foot that comes down is held where it will plant, as predicted
+    // now: the swing has aimed it there, and the parameters changing during
+    // the Landing no longer move the heel on the ground.
+    if (ph.phase == FootPhase::kLanding && !held_[s]) {
+      locks_[s] = landing_lock(static_cast<Side>(s), ph);
+      held_[s] = true;
+    }
   }
   return planting;
 }
 
 void Controller::clear_repair() {
-  for (int s = 0; s < kSideCount; ++s) repair_offset_[s] = air_offset_[s] = Vec3(0.0f);
+  for (int s = 0; s < kSideCount; ++s)
+    repair_offset_[s] = air_offset_[s] = landing_offset_[s] = Vec3(0.0f);
 }
 
 FootLock Controller::landing_lock(Side s, PathState body, float u, float ahead) const {
   advance_path(asset_->cycle(), params_, u, u + ahead, &body);
   return fk_lock_at(s, body, params_, u + ahead);
+}
+
+Vec3 Controller::landing_offset(Side s, const PhaseState& ph) const {
+  const FootTimeline& t = asset_->timeline(s);
+  const float n = static_cast<float>(asset_->cycle().frame_count);
+  const float landing = circular_span(static_cast<float>(t.stance_start),
+                                      static_cast<float>(t.support_start), n);
+  PathState body = path_;
+  body.position += body_lag_;  // relative to the body (set_position())
+  const FootLock lock = landing_lock(s, body, u_, ph.frames_to_support);
+  const float ahead = std::max(ph.frames_to_support - landing, 0.0f);
+  advance_path(asset_->cycle(), params_, u_, u_ + ahead, &body);
+  const Vec3 down = fk_lock_at(s, body, params_, u_ + ahead).position;
+  return {lock.position.x - down.x, 0.0f, lock.position.z - down.z};
 }
 
 FootLock Controller::landing_lock(Side s, const PhaseState& ph) const {
@@ -520,6 +550,38 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
     at.position += body_lag_;
     plant(s, fk_lock_at(side, at, params_, a <= du ? u_before + a : u_));
   }
+  // Over the end of Departing the toe lets go as its contact weight falls:
+  // the held point follows that share of the animated toe's motion, so the
+  // repair a lifting foot carries into the air does not grow without bound
+  // while a sharp turn swings the body round the toe.
+  for (int s = 0; s < kSideCount; ++s) {
+    if (!locked_[s] || phases_[s].phase != FootPhase::kDeparting) continue;
+    const float forced = smoothstep01((phases_[s].progress - kContactForceFrom) /
+                                      (1.0f - kContactForceFrom));
+    if (!(forced > 0.0f)) continue;
+    const Side side = static_cast<Side>(s);
+    const int tip = asset_->leg(side).tip != kNoJoint ? asset_->leg(side).tip
+                                                      : asset_->cycle().legs.leg(side).foot;
+    const Vec3 was = transform_point(::gait::root_transform(asset_->cycle(), params_, before, u_before),
+                                     fk_model_at(tip, u_before).translation);
+    const Vec3 now = transform_point(::gait::root_transform(asset_->cycle(), params_, path_, u_),
+                                     fk_model_at(tip, u_).translation);
+    // The held toe is the lock's toe; a rigid shift of the lock moves it as
+    // much. Only the growth of its distance from the animated toe beyond
+    // kToeHoldSlack gives way (by the falling contact weight's share).
+    const Transform foot = fk_model_at(asset_->cycle().legs.leg(side).foot, u_);
+    const Vec3 tip_local =
+        glm::conjugate(foot.rotation) * (fk_model_at(tip, u_).translation - foot.translation);
+    const Vec3 held = locks_[s].position + locks_[s].rotation * tip_local;
+    Vec3 o_was = held - was, o_now = held - now;
+    o_was.y = o_now.y = 0.0f;
+    const float d_now = glm::length(o_now);
+    const float growth = d_now - std::max(glm::length(o_was), kToeHoldSlack);
+    if (!(growth > 0.0f) || !(d_now > 1e-6f)) continue;
+    const Vec3 shift = -o_now * (forced * growth / d_now);
+    locks_[s].position.x += shift.x;
+    locks_[s].position.z += shift.z;
+  }
 }
 
 Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
@@ -549,7 +611,7 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
     }
     r.substeps = steps;
   }
-  compute_pose();
+  compute_pose(dt);
   finish_tick();
   if (report) {
     r.steering = steering_report(desired_velocity, desired_heading);
@@ -558,8 +620,8 @@ Status Controller::tick(float dt, Vec2 desired_velocity, float desired_heading,
   return Status::Ok();
 }
 
-void Controller::compute_pose() {
-  pose_body();
+void Controller::compute_pose(float dt) {
+  pose_body(dt);
   if (twist_ != 0.0f) twist_upper_body();
 }
 
@@ -649,7 +711,8 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
       const Vec3 toe =
           tip != kNoJoint ? transform_point(root_, model_[tip].translation) : fs.ankle_position;
       const Vec3 planted = lock.position + lock.rotation * tip_local;
-      fs.locked = may_pin && horizontal_distance(toe, planted) <= FootState::kPinTolerance &&
+      fs.locked = may_pin && !(forced > 0.0f) &&
+                  horizontal_distance(toe, planted) <= FootState::kPinTolerance &&
                   toe.y - planted.y <= FootState::kToeOnGround;
       // (A pin's point is the one it began with: `planted` comes from the
       // posed toe's offset in the foot, which varies by float round-off.)
@@ -659,7 +722,7 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
   }
 }
 
-void Controller::pose_body() {
+void Controller::pose_body(float dt) {
   const Cycle& c = asset_->cycle();
   const int j = c.joint_count();
   // The sampler's scratch: on the stack (hot in cache for every controller a
@@ -704,6 +767,13 @@ void Controller::pose_body() {
         in[s].air_offset = inv_root.rotation * (w * air_offset_[s]);
       else
         air_offset_[s] = Vec3(0.0f);
+      // Where the swing aims, as the body moves; standing, the stride is at
+      // rest and the aim stays where it was.
+      if (landing_aim(in[s].phase.progress) <= 0.0f)
+        landing_offset_[s] = Vec3(0.0f);
+      else if (state_ != LocomotionState::kStanding)
+        landing_offset_[s] = landing_offset(side, in[s].phase);
+      in[s].landing_offset = inv_root.rotation * landing_offset_[s];
     } else {
       in[s].hold_to_lift = true;
       FootLock lock;
@@ -759,17 +829,34 @@ void Controller::pose_body() {
   // capsules is closer than the clearance it changes nothing either: skip it
   // then (legs_clear() gives the same answer).
   const int swing = leg_to_move(in);
+  const Vec3 pushed_before[kSideCount] = {push_[0], push_[1]};
+  const FootTarget unpushed[kSideCount] = {rep.goal[0], rep.goal[1]};
   if (swing < 0 || legs_clear(fk, rep, radii, swing, settings_.leg_clearance)) {
     for (Vec3& p : push_) p = Vec3(0.0f);
   } else {
     // Keep the swinging leg clear of the planted one through parameter
     // changes (fk[] holds the legs as lowered by the pelvis drop).
-    FootTarget before[kSideCount] = {rep.goal[0], rep.goal[1]};
     keep_legs_apart(fk, in, radii, settings_.leg_clearance, 3, set.soft_ik_start,
                     Vec3(0.0f, 0.0f, 1.0f), &rep);
     // A Landing foot plants where it was pushed to (update_locks()).
     for (int s = 0; s < kSideCount; ++s)
-      push_[s] = root_.rotation * (rep.goal[s].position - before[s].position);
+      push_[s] = root_.rotation * (rep.goal[s].position - unpushed[s].position);
+  }
+  // A swinging foot's push is let go at a limited rate, not dropped when its
+  // leg has passed the other: it leaves the swing as it came in.
+  for (int s = 0; s < kSideCount; ++s) {
+    if (in[s].phase.phase != FootPhase::kFlying) continue;
+    const float was = glm::length(pushed_before[s]);
+    const float keep = was - kPushRelease * dt;
+    if (!(keep > glm::length(push_[s]) + 1e-4f)) continue;
+    FootTarget goal = unpushed[s];
+    const Vec3 carried = pushed_before[s] * (keep / was);
+    goal.position += inv_root.rotation * carried;
+    LegSolve solved;
+    if (!solve_leg(fk[s], goal, set.soft_ik_start, Vec3(0.0f, 0.0f, 1.0f), &solved).ok()) continue;
+    rep.goal[s] = goal;
+    rep.leg[s] = solved;
+    push_[s] = carried;
   }
   // A toe held through Departing gives way where it would bring the legs
   // into each other (a sharp turn swings the body over it): its goal slides

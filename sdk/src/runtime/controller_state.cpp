@@ -292,6 +292,7 @@ void Controller::visit_state(Visitor& v) {
   // carries into the air.
   for (Vec3& o : repair_offset_) v(o);
   for (Vec3& o : air_offset_) v(o);
+  for (Vec3& o : landing_offset_) v(o);
   // The last query and the stop.
   v(last_query_);
   v(last_speed_);

@@ -39,6 +39,10 @@ float smoothstep(float x) {
   return x * x * (3.0f - 2.0f * x);
 }
 
+// The swing aims at its landing over this part of Flying (landing_aim()).
+constexpr float kAimFrom = 0.5f;
+constexpr float kAimTo = 0.9f;
+
 // Departing: the toe stays where it was planted (horizontally) while the
 // foot turns about it as the animation raises the heel; the toe follows the
 // animation's height. The planted-to-FK offset of the toe is released when
@@ -116,13 +120,18 @@ FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
       return {lock.position, lock.rotation};
     case FootPhase::kLanding: {
       const float w = smoothstep(ph.progress);
-      return {fk.position + (lock.position - fk.position) * w,
+      return {Vec3(lock.position.x, fk.position.y + (lock.position.y - fk.position.y) * w,
+                   lock.position.z),
               nlerp(fk.rotation, lock.rotation, w)};
     }
     case FootPhase::kDeparting:
       return departing_target(ph.progress, fk, fk_source_rotation, lock, tip_local, hold_to_lift);
   }
   return fk;
+}
+
+float landing_aim(float progress) {
+  return smoothstep((progress - kAimFrom) / (kAimTo - kAimFrom));
 }
 
 float pelvis_drop_needed(const Vec3& hip, const Vec3& goal, float reach) {
@@ -170,6 +179,23 @@ Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
   const float axis_len = glm::length(axis);
   Vec3 bend = knee - hip;
   if (axis_len > 1e-6f) bend -= axis * (glm::dot(bend, axis) / (axis_len * axis_len));
+  // A knee bends forward: the animation's bend is kept where it bends that
+  // way, a hyperextended (backward) part of it is dropped, and what is left
+  // is made up to 0.2 % of the reach forward, so that a straight or
+  // hyperextended animated knee bends forward instead of toward its noise
+  // (and a bent one is as animated).
+  {
+    Vec3 f = forward;
+    if (axis_len > 1e-6f) f -= axis * (glm::dot(forward, axis) / (axis_len * axis_len));
+    const float f_len = glm::length(f);
+    if (f_len > 1e-6f) {
+      f *= 1.0f / f_len;
+      const float back = glm::dot(bend, f);
+      if (back < 0.0f) bend -= f * back;
+      const float len = glm::length(bend);
+      if (len < 0.002f * reach) bend += f * (0.002f * reach - len);
+    }
+  }
   const float bend_len = glm::length(bend);
   const Vec3 bend_dir = bend_len > 1e-3f * reach ? bend / bend_len : forward;
   // Soft IK never softens what the animation itself reaches.
@@ -212,7 +238,9 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
     out->goal[s] = foot_target(in[s].phase, {fk[s].foot.translation, fk[s].foot.rotation},
                                in[s].fk_source_rotation, in[s].lock, in[s].tip_local,
                                in[s].hold_to_lift);
-    if (in[s].phase.phase == FootPhase::kFlying) out->goal[s].position += in[s].air_offset;
+    if (in[s].phase.phase == FootPhase::kFlying)
+      out->goal[s].position +=
+          in[s].air_offset + landing_aim(in[s].phase.progress) * in[s].landing_offset;
   }
   float drop = 0.0f;
   if (max_drop > 0.0f) {
@@ -234,7 +262,8 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
   // short of it.
   for (int s = 0; s < kSideCount; ++s) {
     const bool held = in[s].hold_to_lift && in[s].phase.phase == FootPhase::kDeparting;
-    const bool carried = in[s].phase.phase == FootPhase::kFlying && in[s].air_offset != Vec3(0.0f);
+    const bool carried = in[s].phase.phase == FootPhase::kFlying &&
+                         (in[s].air_offset != Vec3(0.0f) || in[s].landing_offset != Vec3(0.0f));
     if (!held && !carried) continue;
     const Vec3 hip = fk[s].upper.translation;
     const float reach = soft_reach(fk[s], soft_start);
@@ -288,6 +317,8 @@ int leg_to_move(const FootGoalInput in[kSideCount]) {
     const FootPhase ph = in[s].phase.phase;
     return ph == FootPhase::kFlying ? 2 : ph == FootPhase::kLanding ? 1 : 0;
   };
+  if (rank(0) == 2 && rank(1) == 2)
+    return in[0].phase.progress >= in[1].phase.progress ? 0 : 1;
   return rank(0) == rank(1) ? -1 : rank(0) > rank(1) ? 0 : 1;
 }
 
@@ -295,7 +326,7 @@ float keep_legs_apart(const LegPose fk[kSideCount], const FootGoalInput in[kSide
                       const float radii[kSideCount][3], float clearance, int iterations,
                       float soft_start, const Vec3& forward, LegRepair* rep) {
   const int swing = leg_to_move(in);
-  // Both planted, or both free: nothing to push against (report the gap).
+  // Both planted, or both Landing: nothing to push against (report the gap).
   if (swing < 0) return leg_gap(fk, *rep, radii, 0).separation;
   LegGap g = leg_gap(fk, *rep, radii, swing);
   // The side away from the other leg, for when the closest points coincide

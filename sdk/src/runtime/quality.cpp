@@ -154,6 +154,17 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
         ks = k - (((k - t) % n) + n) % n;
       }
       in[s].lock = lock_at(ks, l);
+      if (in[s].phase.phase == FootPhase::kFlying) {
+        // The swing aims at where its Landing holds the ankle: over the next
+        // lock, against the FK ankle when Landing starts (as the controller).
+        const FootTimeline& t = a.timeline(side);
+        const int landing = ((t.support_start - t.stance_start) % n + n) % n;
+        const int next = k + static_cast<int>(std::lround(in[s].phase.frames_to_support));
+        const Vec3 lock = lock_at(next, l).position;
+        const Vec3 down = transform_point(roots[next - landing],
+                                          a.model((next - landing) % n)[l.foot].translation);
+        in[s].landing_offset = Vec3(lock.x - down.x, 0.0f, lock.z - down.z);
+      }
       const Transform& src_foot = model[l.foot];
       in[s].fk_source_rotation = src_foot.rotation;
       in[s].tip_local = g.tip != kNoJoint ? glm::conjugate(src_foot.rotation) *

@@ -14,6 +14,9 @@ constexpr float kStraightKneeSin = 1e-3f;
 // The knee bend (sine of its angle) from which the posed hinge axis is taken
 // whole for the thigh's frame; between kStraightKneeSin and this it fades in.
 constexpr float kHingeTrustSin = 0.05f;
+// The posed hinge counts fully while within 60 degrees of the new hinge
+// (cos >= 0.5), and fades out toward square.
+constexpr float kHingeAgreeCos = 0.5f;
 
 bool finite(const Quat& q) {
   return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
@@ -299,7 +302,12 @@ Status TwoBoneIkJob::run() const {
     if (glm::dot(posed, yn) < 0.0f) posed = -posed;
     const float x =
         std::min(1.0f, (knee_sin - kStraightKneeSin) / (kHingeTrustSin - kStraightKneeSin));
-    const float t = x * x * (3.0f - 2.0f * x);  // smoothstep
+    // ... and while it lies near the new hinge: a posed hinge across the new
+    // one (the knee bends in another plane than it was posed in) has no
+    // sign that twists least, and taking either side flips the thigh by up
+    // to half a turn as the two pass through square.
+    const float a = std::min(1.0f, glm::dot(posed, yn) / kHingeAgreeCos);
+    const float t = x * x * (3.0f - 2.0f * x) * a * a * (3.0f - 2.0f * a);  // smoothsteps
     const Vec3 y = yo * (1.0f - t) + posed * t;
     const float len = glm::length(y);
     if (len > 1e-6f) yo = y * (1.0f / len);

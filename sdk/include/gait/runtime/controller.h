@@ -233,7 +233,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 4;
+inline constexpr uint32_t kControllerStateVersion = 5;
 
 class Controller {
  public:
@@ -386,13 +386,17 @@ class Controller {
   // event reports it.
   FootLock landing_lock(Side s, PathState body, float u, float ahead) const;
   FootLock landing_lock(Side s, const PhaseState& ph) const;
+  // A Flying foot's FootGoalInput::landing_offset (world): where its coming
+  // Landing holds the ankle (landing_lock()) against the FK ankle when that
+  // Landing starts, both with the parameters held, horizontal.
+  Vec3 landing_offset(Side s, const PhaseState& ph) const;
   // feet_[s] from the posed foot (model_, root_) in phase `ph`: what
   // touches, how much, and whether it is pinned (only with `may_pin`: a
   // repaired foot that holds a lock). `tip_local` is the toe in the foot's
   // frame (FootGoalInput::tip_local).
   void report_foot(int s, const PhaseState& ph, const Vec3& tip_local, bool may_pin);
-  void compute_pose();  // pose_body(), then the upper body's twist
-  void pose_body();     // the sampled pose and the repaired legs
+  void compute_pose(float dt = 0.0f);  // pose_body(), then the upper body's twist
+  void pose_body(float dt);            // the sampled pose and the repaired legs
   // Orientation warping of the upper body: where the quality space has no
   // valid walk with the facing asked (walking sideways, say), the legs face
   // as far as it allows and the spine turns the chest the rest of the way.
@@ -450,6 +454,9 @@ class Controller {
   static constexpr float kAirDecay = 0.5f;
   Vec3 repair_offset_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};
   Vec3 air_offset_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};
+  // A Flying foot's aim at its landing in the last pose (landing_offset(),
+  // world), kept while standing.
+  Vec3 landing_offset_[kSideCount] = {Vec3(0.0f), Vec3(0.0f)};
   void clear_repair();  // reset(), teleport(), no repair: nothing to carry
   Outcome last_query_{};  // turn rate and facing offset of the last query
   float last_speed_ = -1.0f;

@@ -51,8 +51,11 @@ struct FootLock {
 // (the predicted one during Landing); `tip_local` is the toe in the foot's
 // frame (zero without a toe: the ankle then plays the toe's part). `fk` and
 // `lock` share one space with +Y up (world, or the root space at the same
-// instant). Flying = FK; Supporting = the lock; Landing blends FK into the
-// lock. Departing keeps the toe planted where the lock put it (horizontally;
+// instant). Flying = FK; Supporting = the lock; Landing holds the ankle
+// over the lock horizontally while its height and orientation blend from FK
+// into the lock's (the heel settles where the foot will plant instead of
+// sliding there: the swing has aimed it there, FootGoalInput::landing_offset).
+// Departing keeps the toe planted where the lock put it (horizontally;
 // its height follows the animation) while the foot turns about it with the
 // animation's heel rise, and releases it into FK as the animation lifts the
 // toe (from 1 cm above the locked toe's height to 4 cm), in any case over
@@ -109,7 +112,19 @@ struct FootGoalInput {
   // A Flying foot's goal is its FK pose moved by this offset (in the pose's
   // space): what is left of the repair it had on the ground.
   Vec3 air_offset{0.0f};
+  // ... and by this one, blended in over the swing (landing_aim()): where
+  // the coming Landing holds the ankle (over its lock, the FK ankle where
+  // Supporting starts) against where the FK ankle is when Landing starts,
+  // horizontal, in the pose's space. The foot then comes down where it
+  // plants.
+  Vec3 landing_offset{0.0f};
 };
+
+// How much of FootGoalInput::landing_offset a Flying foot at `progress`
+// (0..1) carries: none over the first kAimFrom of the swing (the foot is
+// still lifting), all of it from kAimTo on (before it comes down), a
+// smoothstep between.
+float landing_aim(float progress);
 
 // How far (t in (0, 1], to 2^-12) a goal slides from where it is held
 // toward the animated foot before ok(t) holds: the smallest such t for an ok
@@ -141,8 +156,11 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
                    float soft_start, float max_drop, const Vec3& forward, LegRepair* out);
 
 // The leg keep_legs_apart() may move: the Flying one, else a Landing one
-// against a planted (Supporting, Departing) one; -1 when both feet are
-// alike (both planted, both in the air), where it only measures.
+// against a planted (Supporting, Departing) one; with both in the air (a
+// clip with a flight phase) the one further into its swing, which aims at
+// its landing (landing_aim()) while the other has just lifted; -1 when
+// both feet are alike on the ground (both planted, both Landing), where it
+// only measures.
 int leg_to_move(const FootGoalInput in[kSideCount]);
 
 // Run-time clearance between the legs (the controller's, after
