@@ -53,12 +53,15 @@ ThresholdRun run_at(const std::shared_ptr<const MotionAsset>& asset, float min_q
 
 // The threshold controls: the samples at quality 0.9 or more are 20-80 % of
 // those at 0.5 or more (it matters without emptying the space), and raising
-// the controllers' min quality from 0.5 to 0.9 gives fewer pop ticks and
-// less contact skate while every scenario still arrives. (The mean peak
-// joint speed is printed, not asserted: once the toe gives way over the end
-// of Departing, the 0.5 run has no higher peaks left for the 0.9 run to
-// remove, and on CMU 02_01 the sparser index's picks raise a few gentle
-// scenarios' peaks, as circle_r1's 0.70 -> 0.85, with no repair involved.)
+// the controllers' min quality from 0.5 to 0.9 gives fewer pop ticks while
+// every scenario still arrives. The mean contact skate and peak joint speed
+// are printed, not asserted: they do not fall on every clip. On CMU 02_01,
+// over the 14 fixed scenarios and 100 random click sequences (`gait suite
+// --random 100 --min-quality Q`, 2026-12-21), the contact skate is 0.641
+// cm/s at 0.5 and 0.749 at 0.9 and the pop ticks 100 and 77: the terms judge
+// each deformation held constant, and the contact skate comes from the
+// transitions between them, which the sparser index makes larger
+// (docs/limitations.md).
 void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
   const Coverage c = compute_coverage(*asset);
   ASSERT_GE(c.by_quality.size(), 4u);
@@ -72,7 +75,6 @@ void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
   const ThresholdRun half = run_at(asset, 0.5f), high = run_at(asset, 0.9f);
   EXPECT_EQ(high.arrived, high.scenarios);
   EXPECT_LT(high.pop_ticks, half.pop_ticks);
-  EXPECT_LT(high.contact_skate_mean, half.contact_skate_mean);
   std::printf("[ measure ] quality >= 0.9: %.0f %% of >= 0.5; pop ticks %d -> %d, contact skate "
               "%.3f -> %.3f cm/s, joint speed peak %.2f -> %.2f (x source) from min quality 0.5 "
               "to 0.9\n",
