@@ -551,25 +551,27 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
     plant(s, fk_lock_at(side, at, params_, a <= du ? u_before + a : u_));
   }
   // Over the end of Departing the toe lets go as its contact weight falls:
-  // the held point follows that share of the animated toe's motion, so the
-  // repair a lifting foot carries into the air does not grow without bound
-  // while a sharp turn swings the body round the toe.
+  // where the animated toe moves more than kToeHoldSlack away from the held
+  // one, the held point follows that share of the growth, so the repair a
+  // lifting foot carries into the air does not grow without bound while a
+  // sharp turn swings the body round the toe.
   for (int s = 0; s < kSideCount; ++s) {
     if (!locked_[s] || phases_[s].phase != FootPhase::kDeparting) continue;
     const float forced = smoothstep01((phases_[s].progress - kContactForceFrom) /
                                       (1.0f - kContactForceFrom));
     if (!(forced > 0.0f)) continue;
     const Side side = static_cast<Side>(s);
-    const int tip = asset_->leg(side).tip != kNoJoint ? asset_->leg(side).tip
-                                                      : asset_->cycle().legs.leg(side).foot;
-    const Vec3 was = transform_point(::gait::root_transform(asset_->cycle(), params_, before, u_before),
+    const Cycle& cy = asset_->cycle();
+    const int foot_joint = cy.legs.leg(side).foot;
+    const int tip = asset_->leg(side).tip != kNoJoint ? asset_->leg(side).tip : foot_joint;
+    const Vec3 was = transform_point(::gait::root_transform(cy, params_, before, u_before),
                                      fk_model_at(tip, u_before).translation);
-    const Vec3 now = transform_point(::gait::root_transform(asset_->cycle(), params_, path_, u_),
+    const Vec3 now = transform_point(::gait::root_transform(cy, params_, path_, u_),
                                      fk_model_at(tip, u_).translation);
     // The held toe is the lock's toe; a rigid shift of the lock moves it as
     // much. Only the growth of its distance from the animated toe beyond
     // kToeHoldSlack gives way (by the falling contact weight's share).
-    const Transform foot = fk_model_at(asset_->cycle().legs.leg(side).foot, u_);
+    const Transform foot = fk_model_at(foot_joint, u_);
     const Vec3 tip_local =
         glm::conjugate(foot.rotation) * (fk_model_at(tip, u_).translation - foot.translation);
     const Vec3 held = locks_[s].position + locks_[s].rotation * tip_local;
