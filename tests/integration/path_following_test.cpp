@@ -61,7 +61,7 @@ ThresholdRun run_at(const std::shared_ptr<const MotionAsset>& asset, float min_q
 // cm/s at 0.5 and 0.749 at 0.9 and the pop ticks 100 and 77: the terms judge
 // each deformation held constant, and the contact skate comes from the
 // transitions between them, which the sparser index makes larger
-// (docs/limitations.md).
+// (docs/quality-space.md).
 void check_threshold(const std::shared_ptr<const MotionAsset>& asset) {
   const Coverage c = compute_coverage(*asset);
   ASSERT_GE(c.by_quality.size(), 4u);

@@ -262,10 +262,10 @@ TEST(FootTargetLanding, HoldsTheHeelOverTheLockWhileItSettles) {
   EXPECT_EQ(goal(1.0f).position, lock.position);
 }
 
-// The swing's aim at its landing: none while the foot lifts, all of it
-// before it comes down, smooth between; repair_legs() adds it to a Flying
-// foot's FK goal.
-TEST(LandingAim, BlendsInOverTheSwingAndMovesTheFlyingGoal) {
+// The swing's aim at its landing (the share of FootGoalInput::landing_offset
+// repair_legs() adds to a Flying foot's FK goal): none while the foot lifts,
+// all of it before it comes down, rising without a step between.
+TEST(LandingAim, BlendsInOverTheSwingWithoutAStep) {
   EXPECT_EQ(landing_aim(0.0f), 0.0f);
   EXPECT_EQ(landing_aim(0.5f), 0.0f);
   EXPECT_EQ(landing_aim(0.9f), 1.0f);
