@@ -195,12 +195,16 @@ FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParam
   return fk_lock_at(s, ::gait::root_transform(asset_->cycle(), p, path, u), u);
 }
 
-Transform Controller::fk_model_at(int joint, float u) const {
+Controller::FrameBlend Controller::frame_blend(float u) const {
   const int n = asset_->cycle().frame_count;
   const float w = wrap_frames(u, static_cast<float>(n));
   const int i0 = std::min(static_cast<int>(w), n - 1);
-  const int i1 = (i0 + 1) % n;
-  return lerp(asset_->model(i0)[joint], asset_->model(i1)[joint], w - i0);
+  return {i0, (i0 + 1) % n, w - static_cast<float>(i0)};
+}
+
+Transform Controller::fk_model_at(int joint, float u) const {
+  const FrameBlend f = frame_blend(u);
+  return lerp(asset_->model(f.i0)[joint], asset_->model(f.i1)[joint], f.t);
 }
 
 FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
@@ -432,13 +436,11 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     target_.stride = params_.stride;
   }
   float du = h * params_.cadence * c.fps;
-  bool stands = false;
   if (state_ == LocomotionState::kStopping) {
     const float left = circular_span(u_, stand_at_, n);
     if (du >= left) {
       du = left;
       state_ = LocomotionState::kStanding;
-      stands = true;
     }
   }
   const PathState before = path_;
@@ -446,16 +448,10 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   advance_path(c, params_, u_, u_ + du, &path_);
   u_ = fmod_frames(u_ + du, n);
   if (state_ == LocomotionState::kStanding) u_ = stand_at_;
+  // (A foot still Landing when the character stands was held on the lock
+  // it is landing on as it came down, update_phases(): standing puts the
+  // stride at rest, which would move its predicted lock.)
   update_locks(before, u_before, du);
-  if (stands) {
-    // A foot still Landing stays on the lock it is landing on: standing
-    // puts the stride at rest, which would move its predicted lock.
-    for (int s = 0; s < kSideCount; ++s)
-      if (phases_[s].phase == FootPhase::kLanding && !held_[s]) {
-        locks_[s] = landing_lock(static_cast<Side>(s), phases_[s]);
-        held_[s] = true;
-      }
-  }
   after_step(h, before, u_before, du);
 }
 
@@ -564,16 +560,15 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
     const Cycle& cy = asset_->cycle();
     const int foot_joint = cy.legs.leg(side).foot;
     const int tip = asset_->leg(side).tip != kNoJoint ? asset_->leg(side).tip : foot_joint;
+    const Vec3 tip_now = fk_model_at(tip, u_).translation;
     const Vec3 was = transform_point(::gait::root_transform(cy, params_, before, u_before),
                                      fk_model_at(tip, u_before).translation);
-    const Vec3 now = transform_point(::gait::root_transform(cy, params_, path_, u_),
-                                     fk_model_at(tip, u_).translation);
+    const Vec3 now = transform_point(::gait::root_transform(cy, params_, path_, u_), tip_now);
     // The held toe is the lock's toe; a rigid shift of the lock moves it as
     // much. Only the growth of its distance from the animated toe beyond
     // kToeHoldSlack gives way (by the falling contact weight's share).
     const Transform foot = fk_model_at(foot_joint, u_);
-    const Vec3 tip_local =
-        glm::conjugate(foot.rotation) * (fk_model_at(tip, u_).translation - foot.translation);
+    const Vec3 tip_local = glm::conjugate(foot.rotation) * (tip_now - foot.translation);
     const Vec3 held = locks_[s].position + locks_[s].rotation * tip_local;
     Vec3 o_was = held - was, o_now = held - now;
     o_was.y = o_now.y = 0.0f;
@@ -697,12 +692,10 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
       // The source's toe lift since Departing began (root-space heights,
       // between the frames around u_).
       const int toe_joint = tip != kNoJoint ? tip : l.foot;
-      const int n = asset_->cycle().frame_count;
-      const float w = wrap_frames(u_, static_cast<float>(n));
-      const int i0 = std::min(static_cast<int>(w), n - 1);
-      const float y0 = asset_->model(i0)[toe_joint].translation.y;
-      const float y1 = asset_->model((i0 + 1) % n)[toe_joint].translation.y;
-      const float lift = y0 + (y1 - y0) * (w - static_cast<float>(i0)) -
+      const FrameBlend f = frame_blend(u_);
+      const float y0 = asset_->model(f.i0)[toe_joint].translation.y;
+      const float y1 = asset_->model(f.i1)[toe_joint].translation.y;
+      const float lift = y0 + (y1 - y0) * f.t -
                          asset_->model(asset_->timeline(side).depart_start)[toe_joint].translation.y;
       const float lifted = smoothstep01((lift - FootState::kToeOnGround) /
                                         (kToeOffGround - FootState::kToeOnGround));

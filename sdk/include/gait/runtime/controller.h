@@ -413,6 +413,12 @@ class Controller {
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
   FootLock fk_lock_at(Side s, const Transform& root, float u) const;
+  // The two source frames around frame u (wrapped) and the blend between.
+  struct FrameBlend {
+    int i0, i1;
+    float t;
+  };
+  FrameBlend frame_blend(float u) const;
   // Joint `joint` of the source cycle at frame u, in root space.
   Transform fk_model_at(int joint, float u) const;
   float next_stand_frame(float u) const;
