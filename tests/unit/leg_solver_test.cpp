@@ -1,7 +1,9 @@
 // keep_legs_apart(): the run-time clearance between the legs (leg_solver.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "gait/runtime/leg_solver.h"
 
@@ -247,6 +249,37 @@ TEST(SolveLeg, GoalAtTheAnimatedFootKeepsTheAnimation) {
   EXPECT_LT(glm::length(near.ankle - same.ankle), 1e-5f);
   EXPECT_GT(std::abs(glm::dot(near.upper_rotation, same.upper_rotation)), 1.0f - 1e-6f);
   EXPECT_GT(std::abs(glm::dot(near.lower_rotation, same.lower_rotation)), 1.0f - 1e-6f);
+}
+
+// A nearly straight animated knee whose slight bend turns from sideways
+// to 40 degrees off it between two ticks (as a leg swings through straight),
+// with a goal 9 cm above the animated ankle (a swinging foot that carries
+// its repair): the solved knee, bent far more than the animation's, moves
+// by little more than the animated one, instead of swinging with the
+// bend's noise (7 cm in one tick on CesiumMan before the pole's forward
+// floor grew with the bend the goal needs).
+TEST(SolveLeg, ANearlyStraightKneeKeepsItsPlaneUnderAFarGoal) {
+  constexpr float kDeg = kPi / 180.0f;
+  auto solved_knee = [](float bend_deg) {
+    const float a = bend_deg * kDeg;
+    LegPose fk;
+    fk.upper.translation = Vec3(0.0f, 0.9f, 0.0f);
+    fk.lower.translation = Vec3(0.008f * std::cos(a), 0.5f, 0.008f * std::sin(a));
+    fk.foot.translation = Vec3(0.0f, 0.1f, 0.0f);
+    fk.tip = fk.foot.translation + Vec3(0.0f, -0.05f, 0.15f);
+    const FootTarget goal{fk.foot.translation + Vec3(0.0f, 0.09f, 0.0f), fk.foot.rotation};
+    LegSolve out;
+    EXPECT_TRUE(solve_leg(fk, goal, 0.97f, Vec3(0.0f, 0.0f, 1.0f), &out).ok());
+    EXPECT_LT(out.residual, 1e-4f);
+    return std::pair(out.knee, fk.lower.translation);
+  };
+  const auto [k0, fk0] = solved_knee(0.0f);
+  const auto [k1, fk1] = solved_knee(40.0f);
+  std::printf("[ measure ] animated knee moved %.1f mm, solved knee %.1f mm\n",
+              1000.0f * glm::length(fk1 - fk0), 1000.0f * glm::length(k1 - k0));
+  EXPECT_LT(glm::length(k1 - k0), 4.0f * glm::length(fk1 - fk0));
+  // The knee bends forward, the way the body faces.
+  EXPECT_GT(k0.z, 0.05f);
 }
 
 }  // namespace

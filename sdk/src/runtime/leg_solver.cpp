@@ -26,6 +26,9 @@ constexpr float kDepartEase = 0.25f;
 // lock the toe may not be fully down yet, so "lifted" is taken with margin).
 constexpr float kToeLiftStart = 0.01f;
 constexpr float kToeLiftSpan = 0.03f;
+// solve_leg()'s pole: the animated knee's bend, made up forward to at least
+// this share of the bend the goal needs.
+constexpr float kMinPoleShare = 0.25f;
 // Whatever the toe does, the foot rejoins FK by the end of Departing: the
 // release is forced over progress [kDepartForceFrom, 1]. Later means less
 // skate (the toe is higher when the planted-to-FK gap is crossed) but a
@@ -181,9 +184,14 @@ Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
   if (axis_len > 1e-6f) bend -= axis * (glm::dot(bend, axis) / (axis_len * axis_len));
   // A knee bends forward: the animation's bend is kept where it bends that
   // way, a hyperextended (backward) part of it is dropped, and what is left
-  // is made up to 0.2 % of the reach forward, so that a straight or
+  // is made up forward to 0.2 % of the reach, or to kMinPoleShare of the
+  // bend the goal needs if that is more, so that a straight or
   // hyperextended animated knee bends forward instead of toward its noise
-  // (and a bent one is as animated).
+  // (and a bent one is as animated). The bend of a nearly straight knee
+  // turns fast as the leg swings through straight; a goal far from the
+  // animated ankle (a swinging foot carrying its repair) bends the knee
+  // far more than the animation does, in that fast-turning plane: 9 cm of
+  // repair swung CesiumMan's knee 7 cm sideways in one tick.
   {
     Vec3 f = forward;
     if (axis_len > 1e-6f) f -= axis * (glm::dot(forward, axis) / (axis_len * axis_len));
@@ -193,7 +201,12 @@ Status solve_leg(const LegPose& fk, const FootTarget& goal, float soft_start,
       const float back = glm::dot(bend, f);
       if (back < 0.0f) bend -= f * back;
       const float len = glm::length(bend);
-      if (len < 0.002f * reach) bend += f * (0.002f * reach - len);
+      // How far the knee stands off the hip-goal line at the goal.
+      const float d = std::min(glm::length(goal.position - hip), reach);
+      const float along = d > 1e-6f ? (upper * upper - lower * lower + d * d) / (2.0f * d) : 0.0f;
+      const float across = std::sqrt(std::max(0.0f, upper * upper - along * along));
+      const float least = std::max(0.002f * reach, kMinPoleShare * across);
+      if (len < least) bend += f * (least - len);
     }
   }
   const float bend_len = glm::length(bend);
