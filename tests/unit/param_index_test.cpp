@@ -389,6 +389,45 @@ TEST(ParamIndexTest, StrideTermPrefersTheSourceStride) {
   EXPECT_EQ(m.sample, 2);
 }
 
+// Slow walks where a faster ask walks faster than asked: a short-stride
+// walk at 0.2 m/s, then nothing valid until the source's stride from
+// 0.5 m/s up (every 0.02 m/s), which the stride term prefers from 0.3 m/s
+// on. The slowest walk is where every ask over the next 0.05 m/s is met,
+// not the first speed met: asked 0.3 m/s, a character would walk 0.5.
+TEST(ParamIndexTest, NoAskJustAboveTheSlowestWalkWalksFaster) {
+  const float own = 0.05f * 30.0f;  // make_cycle(): 5 cm a frame at 30 fps
+  struct Walk {
+    float speed, stride;
+  };
+  std::vector<Walk> walks = {{0.2f, 0.3f}};
+  for (int i = 0; i <= 15; ++i) walks.push_back({0.5f + 0.02f * static_cast<float>(i), 1.0f});
+  std::vector<QualitySample> samples;
+  for (const Walk w : walks) {
+    samples.push_back(make_sample({w.speed, 0.0f, 0.0f, 0.0f}, 1.0f));
+    samples.back().params.stride = w.stride;
+    samples.back().params.cadence = w.speed / (w.stride * own);
+  }
+  const auto index = build_or_die(make_asset(samples));
+  ASSERT_NE(index, nullptr);
+  const float slowest = index->slowest_walk();
+  EXPECT_GE(slowest, 0.3f);
+  EXPECT_LE(slowest, 0.5f);
+  ParamIndex::Context ctx;
+  int checked = 0;
+  for (float asked = slowest; asked <= slowest + ParamIndex::kSlowestWalkRun + 1e-4f;
+       asked += 0.01f, ++checked) {
+    ParamSolution sol;
+    ASSERT_TRUE(index->solve(asked, 0.0f, 0.0f, &ctx, &sol).ok());
+    EXPECT_LE(sol.speed, asked + ParamIndex::kSlowestWalkTolerance + 0.02f * asked)
+        << "asked " << asked;
+  }
+  EXPECT_GE(checked, 5);
+  // And below it, asked 0.3, it would walk faster: the floor is needed.
+  ParamSolution sol;
+  ASSERT_TRUE(index->solve(0.3f, 0.0f, 0.0f, &ctx, &sol).ok());
+  EXPECT_GT(sol.speed, 0.3f + ParamIndex::kSlowestWalkTolerance + 0.02f * 0.3f);
+}
+
 // 200 samples with facings in [-2.5, 2.5] rad (at least 0.6 rad from the
 // seam) and speeds around 1 m/s: enough points for several tree leaves, so
 // the tree search itself has to cross the seam. The seam samples follow.

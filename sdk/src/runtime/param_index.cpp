@@ -296,15 +296,21 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
                   std::string("ParamIndex::build: FLANN failed to build the tree: ") + e.what()};
   }
   // The slowest straight walk solve() gives as asked: the first asked speed
-  // it meets within the tolerance. About 30 queries for a usual walk, 300
-  // for one that never meets it (then 0: no floor is known).
+  // from which every ask over the next kSlowestWalkRun is met within the
+  // tolerance (the samples near a slow walk can give a faster walk above a
+  // slower one: a floor at the first speed met would let a character asked
+  // a little more walk faster than asked). At most 301 queries (then 0: no
+  // floor is known).
   ParamIndex::Context context;
+  const int run = static_cast<int>(std::lround(kSlowestWalkRun / 0.01f));
+  int met = 0;  // consecutive asks met, up to this one
   for (int i = 0; i <= 300; ++i) {
     const float asked = 0.01f * static_cast<float>(i);
     ParamSolution s;
     if (!p->solve(asked, 0.0f, 0.0f, &context, &s).ok()) break;
-    if (std::fabs(s.speed - asked) <= kSlowestWalkTolerance + 0.02f * asked) {
-      p->slowest_walk_ = asked;
+    met = std::fabs(s.speed - asked) <= kSlowestWalkTolerance + 0.02f * asked ? met + 1 : 0;
+    if (met > run) {
+      p->slowest_walk_ = 0.01f * static_cast<float>(i - run);
       break;
     }
   }

@@ -139,13 +139,15 @@ class ParamIndex {
   // FLANN's tree (FLANN's own count of its pool and arrays).
   size_t memory_size() const;
   // The slowest walk straight ahead, facing the path, that solve() gives at
-  // the speed asked (within kSlowestWalkTolerance): asked for less, it gives
-  // more (the quality space has nothing valid slower), so a controller
-  // asked for less stands instead (m/s; 0 when it walks as slowly as asked
-  // all the way down). Found by build(), from solve() itself, in 0.01 m/s
-  // steps up to 3 m/s.
+  // the speed asked (within kSlowestWalkTolerance), and at every speed asked
+  // up to kSlowestWalkRun faster: asked for less, it may give more (the
+  // quality space has nothing valid slower, or a faster sample is preferred
+  // there), so a controller asked for less stands instead (m/s; 0 when it
+  // walks as slowly as asked all the way down). Found by build(), from
+  // solve() itself, in 0.01 m/s steps up to 3 m/s.
   float slowest_walk() const { return slowest_walk_; }
   static constexpr float kSlowestWalkTolerance = 0.01f;  // m/s, plus 2 % of the speed
+  static constexpr float kSlowestWalkRun = 0.05f;        // m/s
 
   // The best (lowest score) of the k nearest qualifying samples; ties go to
   // the nearer, then to the lower sample index. Errors: kInvalidArgument
