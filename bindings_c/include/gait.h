@@ -759,15 +759,19 @@ GAIT_API gait_result gait_controller_set_turn_side(gait_controller* controller, 
  * asks (turn_gain x error, halved within 10 degrees, before max_turn_rate;
  * rad/s, + left; 0 when not walking); the heading (rad). Given: the ground
  * speed and path turn rate of the parameters in use, and the chest's facing
- * averaged over the cycle (where the legs cannot face the way asked, the
- * spine turns the chest further, up to 45 degrees per spine joint and 90 in
- * all). A clamped flag is 1 when what the controller is heading for falls
+ * averaged over the cycle, or where it faces when standing (where the legs
+ * cannot face the way asked, the spine turns the chest further, up to 45
+ * degrees per spine joint and 90 in all). A character standing and asked
+ * to face more than 20 degrees away turns in place: it walks round a small
+ * turn and stands again facing as asked (nothing is clamped meanwhile).
+ * A clamped flag is 1 when what the controller is heading for falls
  * short of the asked value for good, not because it is still on its way:
  * the speed is capped (max_speed), slower than the slowest walk the asset
  * gives (the character stands) or outside the valid region (tolerance
  * 0.02 m/s + 2 %); the turn rate is over max_turn_rate or outside the valid
  * region (0.05 rad/s); the facing is beyond the valid region and the
- * spine's twist, or asked of a standing character (2 degrees). All zero
+ * spine's twist, or asked of a standing character within the 20 degrees
+ * (2 degrees). All zero
  * before the first tick, after reset and load_state, and when a far
  * character only gathered the tick's dt (gait_lod.tick_interval). Added in
  * 0.3. */

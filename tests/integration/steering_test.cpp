@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "clip_cases.h"
 #include "foot_truth.h"
@@ -50,6 +52,7 @@ class Steering : public testing::TestWithParam<ClipCase> {
   void NeverWalksFasterThanAsked();
   void TheReportSaysWhatWasGiven();
   void TheFeetSayWhatTheyDo();
+  void TurnsInPlace();
 };
 
 Vec2 along(float heading, float speed) { return speed * Vec2(std::sin(heading), std::cos(heading)); }
@@ -276,6 +279,137 @@ void Steering::TheFeetSayWhatTheyDo() {
               t.departing, 1000.0f * t.worst_drift_m);
 }
 
+// The fastest any joint moves (m/s, world) from one tick to the next over
+// `ticks` ticks of one command.
+struct Motion {
+  float peak_joint_speed = 0.0f;
+  float moved_m = 0.0f;  // farthest the root went from where it started
+};
+Motion tick_for(Controller& c, int ticks, Vec2 v, float heading,
+                const std::function<void(int)>& after = nullptr) {
+  Motion m;
+  const Vec2 from = c.position();
+  std::vector<Vec3> prev;
+  for (int t = 0; t < ticks; ++t) {
+    EXPECT_TRUE(c.tick(kDt, v, heading).ok());
+    std::vector<Vec3> now;
+    for (const Transform& j : c.model_pose())
+      now.push_back(transform_point(c.root_transform(), j.translation));
+    if (!prev.empty())
+      for (size_t j = 0; j < now.size(); ++j)
+        m.peak_joint_speed = std::max(m.peak_joint_speed, glm::length(now[j] - prev[j]) / kDt);
+    prev = std::move(now);
+    m.moved_m = std::max(m.moved_m, glm::length(c.position() - from));
+    if (after) after(t);
+  }
+  return m;
+}
+
+void Steering::TurnsInPlace() {
+  // Asked to face elsewhere while standing, the character steps round and
+  // stands again facing the heading: within 5 degrees of a 90-degree change
+  // in at most 1.5 s and of a reversal in 2.5 s, on a turn of at most 0.6 m
+  // radius, its feet pinned while they are reported locked, and no joint
+  // faster than 1.5 x in the cycle's own walk at its own speed, or than in
+  // a reversal while walking at that speed (a sharp turn moves a swinging
+  // leg faster: docs/limitations.md, "Contacts, pops and the stand").
+  const Cycle& cycle = index_->asset().cycle();
+  const float own = cycle.cycle_length() / cycle.duration();
+  float walk_peak = 0.0f, turn_peak = 0.0f;
+  {
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    tick_for(*c, 120, Vec2(0.0f, own), 0.0f);  // under way
+    walk_peak = tick_for(*c, 240, Vec2(0.0f, own), 0.0f).peak_joint_speed;
+    turn_peak = tick_for(*c, 180, along(kPi, own), kPi).peak_joint_speed;
+  }
+  for (const float to_deg : {90.0f, -90.0f, 180.0f}) {
+    SCOPED_TRACE("to " + std::to_string(to_deg) + " deg");
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    const float goal = wrap_angle(c->chest_heading() + to_deg * kDeg);
+    float settle_s = -1.0f;
+    Vec3 pinned[kSideCount];
+    bool was_locked[kSideCount] = {false, false};
+    FootContact part[kSideCount] = {FootContact::kNone, FootContact::kNone};
+    float drift = 0.0f;
+    // On its way round, the report says it walks the way it turns and that
+    // nothing is clamped.
+    TickReport first;
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal, &first).ok());
+    EXPECT_EQ(c->state(), LocomotionState::kWalking);
+    EXPECT_FALSE(first.steering.speed_clamped || first.steering.turn_rate_clamped ||
+                 first.steering.heading_clamped);
+    if (std::abs(to_deg) < 150.0f) EXPECT_GT(first.steering.asked_turn_rate * to_deg, 0.0f);
+    const Motion m = tick_for(*c, 239, Vec2(0.0f), goal, [&](int t) {
+      ++t;  // after the first tick
+      if (std::abs(wrap_angle(c->chest_heading() - goal)) >= 5.0f * kDeg) settle_s = -1.0f;
+      else if (settle_s < 0.0f) settle_s = static_cast<float>(t + 1) * kDt;
+      for (int s = 0; s < kSideCount; ++s) {
+        const FootState& f = c->foot(static_cast<Side>(s));
+        // Pinned by the same part (the whole foot, then its toe) since the
+        // pin began.
+        const bool same = f.locked && was_locked[s] && f.contact_part == part[s];
+        if (same) drift = std::max(drift, glm::length(f.lock_position - pinned[s]));
+        else if (f.locked) pinned[s] = f.lock_position;
+        was_locked[s] = f.locked;
+        part[s] = f.contact_part;
+      }
+    });
+    std::printf("[ measure ] %s: in place to %.0f deg: within 5 deg in %.2f s, moved %.2f m, "
+                "fastest joint %.2f x the walk's (a reversal's %.2f x), a locked foot moved "
+                "%.3f mm\n",
+                GetParam().name.c_str(), to_deg, settle_s, m.moved_m,
+                m.peak_joint_speed / walk_peak, turn_peak / walk_peak, 1000.0f * drift);
+    ASSERT_GE(settle_s, 0.0f);
+    EXPECT_LE(settle_s, std::abs(to_deg) > 135.0f ? 2.5f : 1.5f);
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+    EXPECT_LE(std::abs(wrap_angle(c->chest_heading() - goal)), 1.0f * kDeg);
+    TickReport r;
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal, &r).ok());
+    EXPECT_FALSE(r.steering.heading_clamped);  // it faces as asked
+    EXPECT_LE(m.moved_m, 1.2f);
+    EXPECT_LE(m.peak_joint_speed, std::max(1.5f * walk_peak, turn_peak));
+    EXPECT_LE(drift, FootState::kPinTolerance);
+  }
+  for (TurnSide side : {TurnSide::kLeft, TurnSide::kRight}) {
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    c->set_turn_side(side);
+    const float goal = wrap_angle(c->chest_heading() + kPi);
+    float most_left = 0.0f, most_right = 0.0f;
+    const float start = c->path_heading();
+    tick_for(*c, 240, Vec2(0.0f), goal, [&](int) {
+      const float turned = wrap_angle(c->path_heading() - start);
+      if (std::abs(turned) < 0.75f * kPi) {
+        most_left = std::max(most_left, turned);
+        most_right = std::max(most_right, -turned);
+      }
+    });
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+    EXPECT_LE(std::abs(wrap_angle(c->chest_heading() - goal)), 1.0f * kDeg);
+    if (side == TurnSide::kLeft) EXPECT_GT(most_left, 0.5f * kPi) << most_right;
+    else EXPECT_GT(most_right, 0.5f * kPi) << most_left;
+  }
+  // Within turn_in_place_angle it stands as it is (and says so), and with
+  // the angle 0 it never turns in place.
+  for (const float angle : {ControllerSettings{}.turn_in_place_angle, 0.0f}) {
+    ControllerSettings s;
+    s.turn_in_place_angle = angle;
+    std::unique_ptr<Controller> c = make(s);
+    ASSERT_NE(c, nullptr);
+    const float to = angle > 0.0f ? 0.5f * angle : 0.5f * kPi;
+    const Vec2 at = c->position();
+    const float from = c->chest_heading();
+    TickReport r;
+    for (int t = 0; t < 120; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), from + to, &r).ok());
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+    EXPECT_EQ(c->position(), at);
+    EXPECT_FLOAT_EQ(c->chest_heading(), from);
+    EXPECT_TRUE(r.steering.heading_clamped);
+  }
+}
+
 TEST_P(Steering, AsAGameAsksForIt) {
   GAIT_REQUIRE_CASE_DATA(GetParam());
   ASSERT_NE(index_, nullptr);
@@ -306,6 +440,10 @@ TEST_P(Steering, AsAGameAsksForIt) {
   {
     SCOPED_TRACE("TheFeetSayWhatTheyDo");
     TheFeetSayWhatTheyDo();
+  }
+  {
+    SCOPED_TRACE("TurnsInPlace");
+    TurnsInPlace();
   }
 }
 

@@ -214,6 +214,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
   size_t next_speed = 0, next_retarget = 0;
   float pop = 0.0f;
   int64_t ran = 0;  // ticks run
+  float last_heading = 0.0f;  // the facing the last tick asked for
   // Responsiveness bookkeeping.
   float heading_event = -1.0f, speed_event = -1.0f, speed_from = 0.0f, speed_to = 0.0f;
   for (int64_t tick = 0; tick < max_ticks; ++tick) {
@@ -241,6 +242,7 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
     }
     FollowCommand cmd;
     GAIT_RETURN_IF_ERROR(follower.step(ctl, o.dt, &cmd));
+    last_heading = cmd.heading;
     ++m.ticks;
     const Transform root = ctl.root_transform();
     const auto local = ctl.local_pose();
@@ -339,12 +341,12 @@ Result<FollowResult> simulate_follow(std::shared_ptr<const ParamIndex> index, co
       break;
     }
   }
-  // Hold the stand a little longer: nothing may move (standing_motion_mm).
+  // Hold the stand a little longer, still asked to face as it arrived:
+  // nothing may move (standing_motion_mm).
   if (m.arrived) {
     const auto hold = static_cast<int64_t>(std::ceil(o.hold_after_arrival / o.dt - 1e-3));
-    const float facing = yaw_of(ctl.root_transform().rotation);
     for (int64_t k = 0; k < hold; ++k) {
-      GAIT_RETURN_IF_ERROR(ctl.tick(o.dt, Vec2(0.0f), facing));
+      GAIT_RETURN_IF_ERROR(ctl.tick(o.dt, Vec2(0.0f), last_heading));
       meter.add_tick(ctl, /*count=*/false);
     }
   }

@@ -67,6 +67,9 @@ Status validate(const ControllerSettings& s) {
                   "controller settings: max_speed and stand_speed must be >= 0"};
   if (!(s.leg_clearance >= 0.0f && s.leg_clearance <= 0.1f))
     return Status{StatusCode::kInvalidArgument, "controller settings: leg_clearance must be 0..0.1 m"};
+  if (!(s.turn_in_place_angle >= 0.0f && s.turn_in_place_angle <= kPi))
+    return Status{StatusCode::kInvalidArgument,
+                  "controller settings: turn_in_place_angle must be 0..pi rad"};
   // Bounded work per tick: at most max_tick / max_substep = 10,000 substeps.
   if (!(s.max_substep >= 1e-3f && s.max_substep <= 1.0f && s.max_tick <= 10.0f))
     return Status{StatusCode::kInvalidArgument,
@@ -107,6 +110,17 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   } else if (found == 1) {
     c->stand_frames_[1] = c->stand_frames_[0];
   }
+  // Where the chest faces at each stand frame, against the path heading:
+  // the source root's yaw there and the chest's in the root frame.
+  for (int k = 0; k < 2; ++k) {
+    const float u = c->stand_frames_[k];
+    float yaw = sample_root(cy, u).yaw;
+    if (c->asset_->chest() != kNoJoint) {
+      const Vec3 f = c->fk_model_at(c->asset_->chest(), u).rotation * c->asset_->chest_forward();
+      yaw += std::atan2(f.x, f.z);
+    }
+    c->stand_facing_[k] = wrap_angle(yaw);
+  }
   c->layout_ = std::allocate_shared<const PoseLayout>(
       std::pmr::polymorphic_allocator<PoseLayout>(memory), *c->asset_, memory);
   c->local_.resize(cy.joint_count());
@@ -134,6 +148,7 @@ void Controller::reset() {
   clear_repair();
   since_query_ = 1e9f;
   has_stop_target_ = false;
+  pivot_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
@@ -183,11 +198,15 @@ float Controller::stopping_distance() const {
   return speed() * to_stand / (c.fps * std::max(params_.cadence, 1e-3f));
 }
 
-float Controller::next_stand_frame(float u) const {
+int Controller::next_stand(float u) const {
   const float n = static_cast<float>(asset_->cycle().frame_count);
   const float a = circular_span(u, stand_frames_[0], n);
   const float b = circular_span(u, stand_frames_[1], n);
-  return a <= b ? stand_frames_[0] : stand_frames_[1];
+  return a <= b ? 0 : 1;
+}
+
+float Controller::pivot_aim(float heading, int stand) const {
+  return wrap_angle(heading - stand_facing_[stand] - params_.facing - twist_);
 }
 
 FootLock Controller::fk_lock_at(Side s, const PathState& path, const DeformParams& p,
@@ -260,16 +279,27 @@ SteeringReport Controller::steering_report(Vec2 velocity, float heading) const {
   r.asked_heading = heading;
   r.given_speed = speed();
   const bool b0 = settings_.mode == ControllerMode::kPlaybackNoRepair;
-  r.given_heading = wrap_angle(path_.heading + chord_yaw_ + params_.facing + twist_);
+  r.given_heading = state_ == LocomotionState::kStanding ? chest_heading() : facing_heading();
   if (state_ != LocomotionState::kWalking) {
-    // Stopping or standing: asked to walk, it is slower than the slowest walk.
+    // Stopping or standing: asked to walk, it is slower than the slowest
+    // walk; asked to face elsewhere, it does not, unless it turns in place
+    // (ending one, or about to start one once it stands).
     r.speed_clamped = asked >= settings_.stand_speed;
-    r.heading_clamped =
-        std::abs(wrap_angle(r.given_heading - heading)) > SteeringReport::kHeadingTolerance;
+    const float off = std::abs(wrap_angle(r.given_heading - heading));
+    const bool turns = pivot_ || (settings_.turn_in_place_angle > 0.0f &&
+                                  off > settings_.turn_in_place_angle);
+    r.heading_clamped = off > SteeringReport::kHeadingTolerance && !turns;
     return r;
   }
-  const float travel = std::atan2(velocity.x, velocity.y);
+  // Turning in place, it walks the way it turns, on its way to a stand
+  // facing as asked: nothing is clamped for good.
+  const float travel =
+      pivot_ ? pivot_aim(heading, next_stand(u_)) : std::atan2(velocity.x, velocity.y);
   r.asked_turn_rate = steer_rate(turn_error(travel));
+  if (pivot_) {
+    r.given_turn_rate = params_.turn * params_.cadence / c.duration();
+    return r;
+  }
   const float speed_tolerance = SteeringReport::kSpeedTolerance + 0.02f * asked;
   if (b0) {
     // The baseline yaws the path itself and plays the cycle at the speed.
@@ -299,8 +329,11 @@ void Controller::update_target(Vec2 velocity, float heading) {
     // cycle (a source that walks a little askew of its hips has a chord_yaw_
     // of a few degrees): ask for the offset that faces it where it is told.
     facing = wrap_angle(heading - travel - chord_yaw_);
-    turn_rate = std::clamp(steer_rate(turn_error(travel)), -settings_.max_turn_rate,
-                           settings_.max_turn_rate);
+    // A turn in place asks no more than kPivotTurnRate: the tightest turns
+    // of the quality space are its fastest cadences, whose legs whip.
+    const float max_rate =
+        pivot_ ? std::min(settings_.max_turn_rate, kPivotTurnRate) : settings_.max_turn_rate;
+    turn_rate = std::clamp(steer_rate(turn_error(travel)), -max_rate, max_rate);
   } else {
     // Stopping: finish the step with the parameters it has.
     target_ = params_;
@@ -355,11 +388,37 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
   // Slower than the slowest walk the quality space gives, the character
   // stands: it never walks faster than asked.
-  const bool want_stand = speed < std::max(settings_.stand_speed, slowest_walk());
+  bool want_stand = speed < std::max(settings_.stand_speed, slowest_walk());
+  const Cycle& c = asset_->cycle();
+  const float n = static_cast<float>(c.frame_count);
+  if (!want_stand) {
+    pivot_ = false;
+  } else if (pivot_ || state_ == LocomotionState::kStanding) {
+    // Turning in place: a standing character asked to face more than
+    // turn_in_place_angle away steps round on the spot, walking slowly on
+    // the tightest turn the quality space gives toward the heading, and
+    // stops as the turn its last step has left meets the heading.
+    if (state_ == LocomotionState::kStanding && settings_.turn_in_place_angle > 0.0f &&
+        std::abs(wrap_angle(heading - chest_heading())) > settings_.turn_in_place_angle)
+      pivot_ = true;
+    if (pivot_ && state_ != LocomotionState::kStopping) {
+      const int k = next_stand(u_);
+      const float aim = pivot_aim(heading, k);
+      const float err = turn_error(aim);
+      const float rest = params_.turn * circular_span(u_, stand_frames_[k], n) / n;
+      if (std::abs(err) > kPivotDone && (rest * err <= 0.0f || std::abs(rest) < std::abs(err))) {
+        // Whatever facing offset the tight turn has, and no twist for it.
+        velocity = kPivotSpeed * Vec2(std::sin(aim), std::cos(aim));
+        heading = wrap_angle(aim + chord_yaw_ + target_.facing);
+        speed = kPivotSpeed;
+        want_stand = false;
+      }
+    }
+  }
   if (want_stand) {
     if (state_ == LocomotionState::kWalking) {
       state_ = LocomotionState::kStopping;
-      stand_at_ = next_stand_frame(u_);
+      stand_at_ = stand_frames_[next_stand(u_)];
       // The last step may stretch to reach a stop target, by at most half
       // the stride it had (0.5 at least, so a slow walk can still arrive).
       // Fixed for the whole stop: a bound relative to the current stride,
@@ -415,8 +474,15 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     if (goal == 0.0f && std::abs(twist_) < 1e-4f) twist_ = 0.0f;  // straight again: no twist to pose
   }
 
-  const Cycle& c = asset_->cycle();
-  const float n = static_cast<float>(c.frame_count);
+  if (state_ == LocomotionState::kStopping && pivot_) {
+    // The last step of a turn in place turns just as far as is left (never
+    // faster than it turned).
+    const float left = circular_span(u_, stand_at_, n);
+    const float limit = std::abs(params_.turn);
+    const float err = turn_error(pivot_aim(heading, stand_at_ == stand_frames_[0] ? 0 : 1));
+    if (left > 1e-3f) params_.turn = std::clamp(err * n / left, -limit, limit);
+    target_.turn = params_.turn;
+  }
   if (state_ == LocomotionState::kStopping && has_stop_target_) {
     // Fit the last step: the source root covers `src` metres from here to
     // the stand frame; scale it to the distance left.
@@ -441,6 +507,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     if (du >= left) {
       du = left;
       state_ = LocomotionState::kStanding;
+      pivot_ = false;
     }
   }
   const PathState before = path_;

@@ -88,6 +88,7 @@ template <class V> void fields(V& v, ControllerSettings& x) {
   v(x.mode); v(x.root_motion); v(x.max_speed); v(x.turn_gain); v(x.max_turn_rate);
   v(x.smoothing_time); v(x.stride_rate); v(x.turn_rate); v(x.facing_rate); v(x.cadence_rate);
   v(x.stand_speed); v(x.max_substep); v(x.max_tick); v(x.requery_interval); v(x.leg_clearance);
+  v(x.turn_in_place_angle);
 }
 template <class V> void fields(V& v, ControllerLod& x) { v(x.skip_leg_repair); v(x.tick_interval); }
 
@@ -299,6 +300,7 @@ void Controller::visit_state(Visitor& v) {
   v(stop_target_);
   v(has_stop_target_);
   v(stop_stride_limit_);
+  v(pivot_);
   v(turn_side_);
   v(twist_);
   v(since_query_);

@@ -151,6 +151,9 @@ FollowCommand PathFollower::command_for(Controller& controller) {
   const float slowest = controller.slowest_walk();
   if (speed > 0.0f && speed < slowest) cmd.velocity *= 1.0001f * slowest / speed;  // not below by round-off
   if (cmd.arrived && has_path()) controller.set_stop_target(points_.back());
+  // Arrived without a fixed facing: stand facing as it comes to a stand,
+  // rather than turn in place back to the way the last step was going.
+  if (cmd.arrived && !settings_.facing) cmd.heading = controller.chest_heading();
   return cmd;
 }
 

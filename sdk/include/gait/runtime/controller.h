@@ -86,6 +86,12 @@ struct ControllerSettings {
   // the asset's leg radii): its foot is pushed sideways by the shortfall
   // (keep_legs_apart, leg_solver.h). 0 only stops interpenetration; [0, 0.1].
   float leg_clearance = 0.02f;
+  // A standing character asked to face more than this (rad) away from
+  // where it faces turns in place: it steps round on the spot on the
+  // tightest turn the quality space gives and stands again facing the
+  // heading. 0 = it stands facing as it was (the steering report says the
+  // heading is clamped); [0, pi].
+  float turn_in_place_angle = 20.0f * kPi / 180.0f;
 };
 
 // kInvalidArgument when a setting is outside its range (Controller::create
@@ -157,7 +163,7 @@ struct SteeringReport {
   float asked_heading = 0.0f;
   // Given: the ground speed and path turn rate of the parameters in use,
   // and the chest's facing averaged over the cycle (the path root's yaw
-  // plus the upper body's twist).
+  // plus the upper body's twist; standing, where the chest faces).
   float given_speed = 0.0f;
   float given_turn_rate = 0.0f;
   float given_heading = 0.0f;
@@ -233,7 +239,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 5;
+inline constexpr uint32_t kControllerStateVersion = 6;
 
 class Controller {
  public:
@@ -421,7 +427,6 @@ class Controller {
   FrameBlend frame_blend(float u) const;
   // Joint `joint` of the source cycle at frame u, in root space.
   Transform fk_model_at(int joint, float u) const;
-  float next_stand_frame(float u) const;
   static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
   std::shared_ptr<const ParamIndex> index_;
@@ -429,6 +434,10 @@ class Controller {
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
   float stand_frames_[2] = {0.0f, 0.0f};
+  // Where the chest faces when standing at each stand frame, against the
+  // path heading (rad).
+  float stand_facing_[2] = {0.0f, 0.0f};
+  int next_stand(float u) const;  // which stand frame comes next from frame u
   std::shared_ptr<const PoseLayout> layout_;  // of asset_'s cycle (immutable)
   // State.
   float u_ = 0.0f;
@@ -468,6 +477,21 @@ class Controller {
   float last_speed_ = -1.0f;
   Vec2 stop_target_{0.0f};
   bool has_stop_target_ = false;
+  // Turning in place (ControllerSettings::turn_in_place_angle): walking at
+  // kPivotSpeed toward the heading asked until the turn the last step has
+  // left meets it (or within kPivotDone of it), then stopping.
+  bool pivot_ = false;
+  static constexpr float kPivotSpeed = 0.3f;                    // m/s asked
+  static constexpr float kPivotTurnRate = 3.0f;                 // rad/s asked, at most
+  static constexpr float kPivotDone = 2.0f * kPi / 180.0f;      // rad
+  // Where the body faces, averaged over a cycle: the path heading, the
+  // source's askew chord, the facing offset and the upper body's twist.
+  float facing_heading() const {
+    return wrap_angle(path_.heading + chord_yaw_ + params_.facing + twist_);
+  }
+  // The path heading at which a stand at stand frame `stand` faces the
+  // chest to `heading`.
+  float pivot_aim(float heading, int stand) const;
   float stop_stride_limit_ = 1.5f;  // largest stride of the fitted last step
   TurnSide turn_side_ = TurnSide::kShorter;
   float since_query_ = 1e9f;

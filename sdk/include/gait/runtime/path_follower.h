@@ -57,9 +57,11 @@ class PathFollower {
   FollowCommand update(Vec2 position, float stopping_distance = 0.0f);
   // update() from the controller's state; on arrival the controller is told
   // where the path ends (Controller::set_stop_target), so that its last step
-  // lands there. A speed below the controller's slowest walk
-  // (Controller::slowest_walk(), at which it would stand) is raised to it.
-  // What step() does before it ticks.
+  // lands there, and without a fixed facing it is asked to face as its
+  // chest does (Controller::chest_heading()), so that it stands as it
+  // arrives instead of turning in place. A speed below the controller's
+  // slowest walk (Controller::slowest_walk(), at which it would stand) is
+  // raised to it. What step() does before it ticks.
   FollowCommand command_for(Controller& controller);
   // command_for(controller), then controller.tick(dt, ...).
   Status step(Controller& controller, float dt, FollowCommand* command = nullptr);
