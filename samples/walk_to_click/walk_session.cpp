@@ -223,12 +223,13 @@ Status WalkSession::update(float dt, float now) {
     if (follower_.has_path()) {
       GAIT_RETURN_IF_ERROR(follower_.step(*controller_, h, &command_));
     } else {
-      // No path: stand (or finish the step) facing where the body faces.
+      // No path: stand (or finish the step) facing where the chest faces
+      // (its root's yaw differs after a strafe, and a standing character
+      // asked to face elsewhere turns in place), or as the facing asks.
       command_ = {};
       command_.arrived = true;
-      command_.heading = settings_.follower.facing
-                             ? *settings_.follower.facing
-                             : yaw_of(controller_->root_transform().rotation);
+      command_.heading = settings_.follower.facing ? *settings_.follower.facing
+                                                   : controller_->chest_heading();
       GAIT_RETURN_IF_ERROR(controller_->tick(h, Vec2(0.0f), command_.heading));
     }
     for (const FootEvent& e : controller_->events()) {
