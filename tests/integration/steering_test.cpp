@@ -487,5 +487,36 @@ TEST(SteeringTwist, AConstantSpineJointDoesNotWindUp) {
   EXPECT_LE(err / n, 15.0 * kDeg);
 }
 
+// A quality space with no turn at all (a bake of straight walks only): a
+// turn in place cannot turn, so it gives up after Controller's time limit
+// and stands, instead of walking away for ever, and does not try the same
+// heading again; a new heading is tried anew.
+TEST(SteeringTurnInPlace, GivesUpWhereTheQualitySpaceCannotTurn) {
+  Result<CycleAnalysis> a = test::analyze_case({"builtin", ""});
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  BakeOptions o;
+  o.box = test::small_box();
+  o.box.turn = {0.0f, 0.0f, 1};
+  Result<BakeResult> baked = bake(a->cycle, o);
+  ASSERT_TRUE(baked.ok()) << baked.status().to_string();
+  Result<std::shared_ptr<const ParamIndex>> index = ParamIndex::build(baked->asset);
+  ASSERT_TRUE(index.ok()) << index.status().to_string();
+  auto c = std::move(Controller::create(*index).value());
+  const float goal = c->chest_heading() + 0.5f * kPi;
+  bool walked = false;
+  for (int t = 0; t < 600; ++t) {  // 10 s
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal).ok());
+    walked = walked || c->state() == LocomotionState::kWalking;
+  }
+  EXPECT_TRUE(walked);
+  EXPECT_EQ(c->state(), LocomotionState::kStanding);
+  const Vec2 at = c->position();
+  EXPECT_LT(glm::length(at), 4.0f);  // a few metres at most, not 10 s of walking
+  for (int t = 0; t < 120; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal).ok());
+  EXPECT_EQ(c->position(), at);  // the same heading: not again
+  ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal + 0.5f * kPi).ok());
+  EXPECT_EQ(c->state(), LocomotionState::kWalking);  // a new one: tried
+}
+
 }  // namespace
 }  // namespace gait

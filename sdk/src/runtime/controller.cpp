@@ -149,6 +149,7 @@ void Controller::reset() {
   since_query_ = 1e9f;
   has_stop_target_ = false;
   pivot_ = false;
+  pivot_failed_ = false;
   for (Vec3& p : push_) p = Vec3(0.0f);
   update_locks();
   compute_pose();
@@ -399,9 +400,23 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // the tightest turn the quality space gives toward the heading, and
     // stops as the turn its last step has left meets the heading.
     if (state_ == LocomotionState::kStanding && settings_.turn_in_place_angle > 0.0f &&
-        std::abs(wrap_angle(heading - chest_heading())) > settings_.turn_in_place_angle)
+        std::abs(wrap_angle(heading - chest_heading())) > settings_.turn_in_place_angle &&
+        !(pivot_failed_ && heading == pivot_failed_heading_)) {
       pivot_ = true;
-    if (pivot_ && state_ != LocomotionState::kStopping) {
+      pivot_failed_ = false;
+      pivot_time_ = 0.0f;
+    }
+    if (pivot_ && state_ == LocomotionState::kWalking) {
+      // A quality space that gives no turn at this speed would walk away
+      // for ever: after kPivotMaxTime it stops, and does not try the same
+      // heading again.
+      pivot_time_ += h;
+      if (pivot_time_ > kPivotMaxTime) {
+        pivot_failed_ = true;
+        pivot_failed_heading_ = heading;
+      }
+    }
+    if (pivot_ && state_ != LocomotionState::kStopping && !pivot_failed_) {
       const int k = next_stand(u_);
       const float aim = pivot_aim(heading, k);
       const float err = turn_error(aim);

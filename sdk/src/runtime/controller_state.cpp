@@ -301,6 +301,9 @@ void Controller::visit_state(Visitor& v) {
   v(has_stop_target_);
   v(stop_stride_limit_);
   v(pivot_);
+  v(pivot_time_);
+  v(pivot_failed_);
+  v(pivot_failed_heading_);
   v(turn_side_);
   v(twist_);
   v(since_query_);

@@ -481,6 +481,11 @@ class Controller {
   // kPivotSpeed toward the heading asked until the turn the last step has
   // left meets it (or within kPivotDone of it), then stopping.
   bool pivot_ = false;
+  float pivot_time_ = 0.0f;  // s walked in this turn in place
+  // The last turn in place gave up (kPivotMaxTime) on this heading asked.
+  bool pivot_failed_ = false;
+  float pivot_failed_heading_ = 0.0f;
+  static constexpr float kPivotMaxTime = 4.0f;                  // s
   static constexpr float kPivotSpeed = 0.3f;                    // m/s asked
   static constexpr float kPivotTurnRate = 3.0f;                 // rad/s asked, at most
   static constexpr float kPivotDone = 2.0f * kPi / 180.0f;      // rad
