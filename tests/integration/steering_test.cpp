@@ -391,6 +391,22 @@ void Steering::TurnsInPlace() {
     if (side == TurnSide::kLeft) EXPECT_GT(most_left, 0.5f * kPi) << most_right;
     else EXPECT_GT(most_right, 0.5f * kPi) << most_left;
   }
+  // Ticked in hitches of 0.5 s (30 substeps a tick), a turn in place still
+  // ends standing as asked, and a change within the angle afterwards leaves
+  // it standing.
+  {
+    std::unique_ptr<Controller> c = make();
+    ASSERT_NE(c, nullptr);
+    const float goal = wrap_angle(c->chest_heading() + 0.5f * kPi);
+    for (int t = 0; t < 8; ++t) ASSERT_TRUE(c->tick(0.5f, Vec2(0.0f), goal).ok());
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+    EXPECT_LE(std::abs(wrap_angle(c->chest_heading() - goal)), 1.0f * kDeg);
+    const Vec2 at = c->position();
+    for (int t = 0; t < 60; ++t)
+      ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal + 10.0f * kDeg).ok());
+    EXPECT_EQ(c->position(), at);
+    EXPECT_EQ(c->state(), LocomotionState::kStanding);
+  }
   // Within turn_in_place_angle it stands as it is (and says so), and with
   // the angle 0 it never turns in place.
   for (const float angle : {ControllerSettings{}.turn_in_place_angle, 0.0f}) {
@@ -511,9 +527,15 @@ TEST(SteeringTurnInPlace, GivesUpWhereTheQualitySpaceCannotTurn) {
   EXPECT_TRUE(walked);
   EXPECT_EQ(c->state(), LocomotionState::kStanding);
   const Vec2 at = c->position();
-  EXPECT_LT(glm::length(at), 4.0f);  // a few metres at most, not 10 s of walking
-  for (int t = 0; t < 120; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal).ok());
-  EXPECT_EQ(c->position(), at);  // the same heading: not again
+  std::printf("[ measure ] a turn in place that cannot turn walked %.2f m before it gave up\n",
+              glm::length(at));
+  EXPECT_LT(glm::length(at), 3.0f);  // 4 s of walking, not 10 s (4.1 m)
+  TickReport r;
+  for (int t = 0; t < 120; ++t) ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal, &r).ok());
+  EXPECT_EQ(c->position(), at);  // the same heading: not again ...
+  EXPECT_TRUE(r.steering.heading_clamped);  // ... and it says it cannot
+  ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal + 0.01f).ok());
+  EXPECT_EQ(c->position(), at);  // nor one a hair off it
   ASSERT_TRUE(c->tick(kDt, Vec2(0.0f), goal + 0.5f * kPi).ok());
   EXPECT_EQ(c->state(), LocomotionState::kWalking);  // a new one: tried
 }

@@ -175,6 +175,7 @@ Status Controller::teleport(Vec2 position, float heading) {
   clear_repair();
   for (Vec3& p : push_) p = Vec3(0.0f);
   has_stop_target_ = false;  // it was where the character was going from elsewhere
+  pivot_failed_ = false;
   body_lag_ = Vec2(0.0f);
   update_locks();
   compute_pose();
@@ -204,6 +205,17 @@ int Controller::next_stand(float u) const {
   const float a = circular_span(u, stand_frames_[0], n);
   const float b = circular_span(u, stand_frames_[1], n);
   return a <= b ? 0 : 1;
+}
+
+float Controller::max_turn_rate() const {
+  // A turn in place asks no more than kPivotTurnRate: the tightest turns of
+  // the quality space are its fastest cadences, whose legs whip.
+  return pivot_ ? std::min(settings_.max_turn_rate, kPivotTurnRate) : settings_.max_turn_rate;
+}
+
+bool Controller::gave_up_on(float heading) const {
+  return pivot_failed_ &&
+         std::abs(wrap_angle(heading - pivot_failed_heading_)) <= settings_.turn_in_place_angle;
 }
 
 float Controller::pivot_aim(float heading, int stand) const {
@@ -288,7 +300,7 @@ SteeringReport Controller::steering_report(Vec2 velocity, float heading) const {
     r.speed_clamped = asked >= settings_.stand_speed;
     const float off = std::abs(wrap_angle(r.given_heading - heading));
     const bool turns = pivot_ || (settings_.turn_in_place_angle > 0.0f &&
-                                  off > settings_.turn_in_place_angle);
+                                  off > settings_.turn_in_place_angle && !gave_up_on(heading));
     r.heading_clamped = off > SteeringReport::kHeadingTolerance && !turns;
     return r;
   }
@@ -330,11 +342,7 @@ void Controller::update_target(Vec2 velocity, float heading) {
     // cycle (a source that walks a little askew of its hips has a chord_yaw_
     // of a few degrees): ask for the offset that faces it where it is told.
     facing = wrap_angle(heading - travel - chord_yaw_);
-    // A turn in place asks no more than kPivotTurnRate: the tightest turns
-    // of the quality space are its fastest cadences, whose legs whip.
-    const float max_rate =
-        pivot_ ? std::min(settings_.max_turn_rate, kPivotTurnRate) : settings_.max_turn_rate;
-    turn_rate = std::clamp(steer_rate(turn_error(travel)), -max_rate, max_rate);
+    turn_rate = std::clamp(steer_rate(turn_error(travel)), -max_turn_rate(), max_turn_rate());
   } else {
     // Stopping: finish the step with the parameters it has.
     target_ = params_;
@@ -394,17 +402,24 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   const float n = static_cast<float>(c.frame_count);
   if (!want_stand) {
     pivot_ = false;
+    pivot_failed_ = false;  // walking again: any heading may be tried anew
   } else if (pivot_ || state_ == LocomotionState::kStanding) {
     // Turning in place: a standing character asked to face more than
     // turn_in_place_angle away steps round on the spot, walking slowly on
     // the tightest turn the quality space gives toward the heading, and
-    // stops as the turn its last step has left meets the heading.
-    if (state_ == LocomotionState::kStanding && settings_.turn_in_place_angle > 0.0f &&
-        std::abs(wrap_angle(heading - chest_heading())) > settings_.turn_in_place_angle &&
-        !(pivot_failed_ && heading == pivot_failed_heading_)) {
-      pivot_ = true;
-      pivot_failed_ = false;
-      pivot_time_ = 0.0f;
+    // stops as the turn its last step has left meets the heading. (Where
+    // the chest faces standing is taken from the state, not the last pose:
+    // a tick's later substeps would see the chest of the tick before.)
+    if (state_ == LocomotionState::kStanding) {
+      pivot_ = false;
+      const float chest = path_.heading + stand_facing_[next_stand(u_)] + params_.facing + twist_;
+      if (settings_.turn_in_place_angle > 0.0f &&
+          std::abs(wrap_angle(heading - chest)) > settings_.turn_in_place_angle &&
+          !gave_up_on(heading)) {
+        pivot_ = true;
+        pivot_failed_ = false;
+        pivot_time_ = 0.0f;
+      }
     }
     if (pivot_ && state_ == LocomotionState::kWalking) {
       // A quality space that gives no turn at this speed would walk away
@@ -423,9 +438,10 @@ void Controller::step(float h, Vec2 velocity, float heading) {
       const float rest = params_.turn * circular_span(u_, stand_frames_[k], n) / n;
       if (std::abs(err) > kPivotDone && (rest * err <= 0.0f || std::abs(rest) < std::abs(err))) {
         // Whatever facing offset the tight turn has, and no twist for it.
-        velocity = kPivotSpeed * Vec2(std::sin(aim), std::cos(aim));
+        speed = settings_.max_speed > 0.0f ? std::min(kPivotSpeed, settings_.max_speed)
+                                           : kPivotSpeed;
+        velocity = speed * Vec2(std::sin(aim), std::cos(aim));
         heading = wrap_angle(aim + chord_yaw_ + target_.facing);
-        speed = kPivotSpeed;
         want_stand = false;
       }
     }
@@ -457,9 +473,8 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // direction; the stride, turn and facing stay those of the source.
     const float err = turn_error(std::atan2(velocity.x, velocity.y));
     if (state_ == LocomotionState::kWalking)
-      path_.heading = wrap_angle(path_.heading + std::clamp(steer_rate(err),
-                                                            -settings_.max_turn_rate,
-                                                            settings_.max_turn_rate) * h);
+      path_.heading = wrap_angle(path_.heading + std::clamp(steer_rate(err), -max_turn_rate(),
+                                                            max_turn_rate()) * h);
     const float sp = state_ == LocomotionState::kWalking ? speed : 0.0f;
     target_ = {0.0f, 1.0f, 0.0f, std::clamp(sp / std::max(v0_, 1e-3f), 0.2f, 3.0f)};
     quality_ = 0.0f;

@@ -172,8 +172,10 @@ struct SteeringReport {
   // is still on its way: the speed is capped (max_speed), slower than the
   // slowest walk (it stands) or outside the valid region; the turn rate is
   // over max_turn_rate or outside the valid region; the facing is outside
-  // the valid region and the upper body's twist together (or asked of a
-  // standing character).
+  // the valid region and the upper body's twist together, or asked of a
+  // standing character that does not turn in place (within
+  // ControllerSettings::turn_in_place_angle, or a heading its last turn in
+  // place gave up on).
   bool speed_clamped = false;
   bool turn_rate_clamped = false;
   bool heading_clamped = false;
@@ -482,7 +484,8 @@ class Controller {
   // left meets it (or within kPivotDone of it), then stopping.
   bool pivot_ = false;
   float pivot_time_ = 0.0f;  // s walked in this turn in place
-  // The last turn in place gave up (kPivotMaxTime) on this heading asked.
+  // The last turn in place gave up (kPivotMaxTime) on this heading asked
+  // (cleared by walking and teleport()).
   bool pivot_failed_ = false;
   float pivot_failed_heading_ = 0.0f;
   static constexpr float kPivotMaxTime = 4.0f;                  // s
@@ -497,6 +500,12 @@ class Controller {
   // The path heading at which a stand at stand frame `stand` faces the
   // chest to `heading`.
   float pivot_aim(float heading, int stand) const;
+  // The turn rate steering may ask: max_turn_rate, or kPivotTurnRate if
+  // less while turning in place.
+  float max_turn_rate() const;
+  // The last turn in place gave up on a heading within turn_in_place_angle
+  // of this one.
+  bool gave_up_on(float heading) const;
   float stop_stride_limit_ = 1.5f;  // largest stride of the fitted last step
   TurnSide turn_side_ = TurnSide::kShorter;
   float since_query_ = 1e9f;
