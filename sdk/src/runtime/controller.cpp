@@ -412,9 +412,9 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // a tick's later substeps would see the chest of the tick before.)
     if (state_ == LocomotionState::kStanding) {
       pivot_ = false;
-      const float chest = path_.heading + stand_facing_[next_stand(u_)] + params_.facing + twist_;
-      if (settings_.turn_in_place_angle > 0.0f &&
-          std::abs(wrap_angle(heading - chest)) > settings_.turn_in_place_angle &&
+      // How far the chest is from the heading: the path's turn to face it.
+      const float off = wrap_angle(pivot_aim(heading, next_stand(u_)) - path_.heading);
+      if (settings_.turn_in_place_angle > 0.0f && std::abs(off) > settings_.turn_in_place_angle &&
           !gave_up_on(heading)) {
         pivot_ = true;
         pivot_failed_ = false;
@@ -509,7 +509,7 @@ void Controller::step(float h, Vec2 velocity, float heading) {
     // faster than it turned).
     const float left = circular_span(u_, stand_at_, n);
     const float limit = std::abs(params_.turn);
-    const float err = turn_error(pivot_aim(heading, stand_at_ == stand_frames_[0] ? 0 : 1));
+    const float err = turn_error(pivot_aim(heading, next_stand(u_)));  // the stand_at_ one
     if (left > 1e-3f) params_.turn = std::clamp(err * n / left, -limit, limit);
     target_.turn = params_.turn;
   }
