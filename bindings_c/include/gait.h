@@ -377,6 +377,10 @@ typedef struct gait_asset_info {
   float cycle_duration;      /* s at cadence 1 */
   float cycle_length;        /* m walked by one neutral cycle */
   float neutral_speed;       /* m/s of the neutral cycle (stride 1, cadence 1) */
+  /* The counts are of the forward walk; an asset baked by this version also
+   * holds a backward walk (the same box on the cycle played in reverse),
+   * which controllers turn round to when asked to move away from where they
+   * face, and which a bake's progress counts too. */
   int32_t sample_count;      /* quality samples baked */
   int32_t valid_sample_count;
   int32_t indexed_sample_count; /* valid and quality >= min_quality */

@@ -71,10 +71,12 @@ static void test_bake_walker(void) {
   /* Defaults filled in. */
   CHECK(info.index.min_quality == 0.0f && info.index.neighbours == 16 &&
         info.index.quality_weight == 0.25f && info.index.stride_weight == 1.5f);
-  /* Progress: reported, never backwards, finishing at the total. */
+  /* Progress: reported, never backwards, finishing at the total: the
+   * samples listed here (the forward walk's) and the backward walk's, the
+   * same grid again (no refinement was asked). */
   CHECK(prog.calls > 0);
   CHECK(!prog.went_back);
-  CHECK(prog.last_done == prog.last_total && prog.last_total == info.sample_count);
+  CHECK(prog.last_done == prog.last_total && prog.last_total == 2 * info.sample_count);
   /* The logger heard what was baked, at INFO, and no error. */
   CHECK(log.count[GAIT_LOG_LEVEL_INFO] >= 1);
   CHECK(log.count[GAIT_LOG_LEVEL_ERROR] == 0);

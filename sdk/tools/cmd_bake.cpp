@@ -181,9 +181,14 @@ std::string bake_json(const BakeOutput& b, const std::vector<std::string>& maps,
   j["discarded"] = {{"ik", s.discarded[static_cast<int>(DiscardReason::kIk)]},
                     {"continuity", s.discarded[static_cast<int>(DiscardReason::kContinuity)]},
                     {"collision", s.discarded[static_cast<int>(DiscardReason::kCollision)]}};
+  // The backward walk: the same box on the cycle played in reverse.
+  j["backward"] = {{"samples", s.backward_samples},
+                   {"refined_samples", s.backward_refined_samples},
+                   {"valid", s.backward_valid}};
   j["seconds"] = s.seconds;
   j["threads"] = s.threads;
-  j["samples_per_second"] = s.seconds > 0 ? s.samples / s.seconds : 0.0;
+  j["samples_per_second"] =
+      s.seconds > 0 ? (s.samples + s.backward_samples) / s.seconds : 0.0;
   const SpeedRange& n = b.coverage.neutral_speed;
   j["speed_range_mps"] = n.any ? nlohmann::json::array({n.min_mps, n.max_mps})
                                : nlohmann::json::array();

@@ -164,12 +164,14 @@ void add_demo(CLI::App& app, int* exit_code) {
       std::cout << "\n== summary\n";
       std::snprintf(line, sizeof line,
                     "coverage: %.1f %% of %d samples valid (IK %d, continuity %d, collision %d); "
-                    "straight-walk speed %.2f..%.2f m/s\n",
+                    "straight-walk speed %.2f..%.2f m/s; walking backward %.1f %% of %d\n",
                     100.0 * st.valid / std::max(1, st.samples), st.samples,
                     st.discarded[static_cast<int>(DiscardReason::kIk)],
                     st.discarded[static_cast<int>(DiscardReason::kContinuity)],
                     st.discarded[static_cast<int>(DiscardReason::kCollision)],
-                    b->coverage.neutral_speed.min_mps, b->coverage.neutral_speed.max_mps);
+                    b->coverage.neutral_speed.min_mps, b->coverage.neutral_speed.max_mps,
+                    100.0 * st.backward_valid / std::max(1, st.backward_samples),
+                    st.backward_samples);
       std::cout << line;
       std::snprintf(line, sizeof line,
                     "showcase path: arrived %s (final error %.3f m) in %.1f s; planted drift "
@@ -190,7 +192,7 @@ void add_demo(CLI::App& app, int* exit_code) {
       std::snprintf(line, sizeof line,
                     "speed: bake %.0f samples/s on %d threads; follow %.0f ticks/s (with "
                     "measuring)\n",
-                    st.seconds > 0 ? st.samples / st.seconds : 0.0, st.threads,
+                    st.seconds > 0 ? (st.samples + st.backward_samples) / st.seconds : 0.0, st.threads,
                     follow_s > 0 ? m.ticks / follow_s : 0.0);
       std::cout << line;
       std::cout << "files in " << fs::absolute(dir).string()

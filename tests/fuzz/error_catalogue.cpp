@@ -650,8 +650,8 @@ Section asset_section(const Bytes& frozen) {
        [](Bytes& b) { std::memcpy(b.data(), "glTF", 4); });
   edit("tag bytes 1, 2 set to 0x00, 0xff", "AssetFileCorrupt.UnprintableTagIsEscaped", false,
        [](Bytes& b) { b[1] = 0x00, b[2] = 0xff; });
-  edit("version 3", "AssetFileCorrupt.NewerVersionIsUnsupported", false,
-       [](Bytes& b) { put_u32(b, kAssetVersionOffset, 3); });
+  edit("version 4", "AssetFileCorrupt.NewerVersionIsUnsupported", false,
+       [](Bytes& b) { put_u32(b, kAssetVersionOffset, 4); });
   edit("version 1 (the ungraded quality)", "AssetFileCorrupt.VersionOneIsUnsupportedAndAsksForARebake",
        false, [](Bytes& b) { put_u32(b, kAssetVersionOffset, 1); });
   edit("version 0", "AssetFileCorrupt.VersionZeroIsCorrupt", false,

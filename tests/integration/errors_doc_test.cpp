@@ -199,7 +199,7 @@ std::vector<Case> cases() {
       {"an asset of an older Gait", {"follow", "old.gait", "--path", "path.json"}, 1,
        "gait: Unsupported: old.gait: byte 4: asset version 1 holds the ungraded quality of an "
        "older Gait (no quality terms; a minimum quality would select other samples than it "
-       "says); rebake it with this Gait (version 2)"},
+       "says); rebake it with this Gait (version 3)"},
       // Bake.
       {"no valid sample",
        {"bake", "--builtin", "-o", "new.gait", "--grid", "5", "5", "3", "3", "--stride-range", "2",

@@ -56,7 +56,8 @@ ThresholdRun run_at(const std::shared_ptr<const MotionAsset>& asset, float min_q
 // the controllers' min quality from 0.5 to 0.9 gives fewer pop ticks while
 // every scenario still arrives. The mean contact skate and peak joint speed
 // are printed, not asserted: they do not fall on every clip. On CMU 02_01,
-// over the 14 fixed scenarios and 100 random click sequences (`gait suite
+// over the 14 fixed scenarios the suite had then (before `backward_0.6`)
+// and 100 random click sequences (`gait suite
 // --random 100 --min-quality Q`, 2026-12-21), the contact skate is 0.641
 // cm/s at 0.5 and 0.749 at 0.9 and the pop ticks 100 and 77: the terms judge
 // each deformation held constant, and the contact skate comes from the
@@ -145,6 +146,9 @@ TEST_P(PathFollowing, EveryScenarioArrivesWithPlantedFeet) {
     // No leg collision in any tick (keep_legs_apart covers the parameter
     // transitions the quality space did not sample).
     EXPECT_EQ(g.leg_collision_ticks, 0);
+    // Walking backward, the chest within 10 degrees of the facing asked on
+    // average (B0 cannot: it walks forward, facing the path).
+    if (spec.name == "backward_0.6") EXPECT_LE(g.facing_error_deg_mean, 10.0f);
     skate_10x += 10.0f * g.foot_skate_cm_s <= b0.foot_skate_cm_s;
     collision_ticks += g.leg_collision_ticks;
     ticks += g.ticks;

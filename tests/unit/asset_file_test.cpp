@@ -1,13 +1,16 @@
 // The `.gait` asset file: bit-exact round trip, the documented layout, file
 // I/O, every kind of hostile input (truncation, flips, wrong tag, newer
 // version, lying counts, bad enums, non-finite floats, trailing bytes), and
-// the frozen version-2 file tests/data/asset_v2_small.gait, and the refusal
+// the frozen version-2 file tests/data/asset_v2_small.gait (an asset without
+// a backward walk is still written as it), version 3's backward samples, and
+// the refusal
 // of the frozen version-1 file tests/data/asset_v1_small.gait (whose quality
 // is the ungraded one of version 1).
 //
 // The frozen version-2 file is regenerated only with GAIT_REGENERATE_FROZEN=1,
-// and only while the format is version 2; a format change that makes it fail
-// is a format change that breaks assets already shipped.
+// and only while the writer writes such an asset as version 2; a format
+// change that makes it fail is a format change that breaks assets already
+// shipped.
 #include "gait/runtime/asset_file.h"
 
 #include <gtest/gtest.h>
@@ -153,6 +156,18 @@ std::shared_ptr<const MotionAsset> make_asset(std::vector<QualitySample> samples
   return r.ok() ? *r : nullptr;
 }
 std::shared_ptr<const MotionAsset> make_asset() { return make_asset(make_samples()); }
+// The same with a backward walk: its samples are the forward ones with the
+// turn mirrored and the quality lowered a little (a version-3 file).
+std::shared_ptr<const MotionAsset> make_backward_asset() {
+  std::vector<QualitySample> back = make_samples();
+  for (QualitySample& q : back) {
+    q.params.turn = -q.params.turn;
+    q.quality *= 0.75f;
+  }
+  auto r = MotionAsset::create(make_cycle(), make_settings(), make_box(), make_samples(), back);
+  EXPECT_TRUE(r.ok()) << r.status().to_string();
+  return r.ok() ? *r : nullptr;
+}
 
 // ---------------------------------------------------------------------------
 // Byte helpers.
@@ -371,7 +386,7 @@ TEST(AssetFileRoundTrip, HeaderAndLayoutAreAsDocumented) {
   const Layout l(*asset);
   ASSERT_EQ(b.size(), l.end);
   EXPECT_EQ(std::string(b.begin(), b.begin() + 4), "GAIT");
-  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 2u);
+  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 2u);  // no backward walk: version 2
   EXPECT_EQ(get_u32(b, kAssetFlagsOffset), 0u);
   EXPECT_EQ(get_u64(b, kAssetPayloadSizeOffset), b.size() - kAssetHeaderSize);
   EXPECT_EQ(get_u64(b, kAssetHashOffset),
@@ -547,12 +562,51 @@ TEST(AssetFileIo, LoadRefusesATextFile) {
       << r.status().message();
 }
 
+TEST(AssetFileRoundTrip, TheBackwardWalkMakesVersionThree) {
+  auto asset = make_backward_asset();
+  ASSERT_TRUE(asset);
+  ASSERT_NE(asset->backward(), nullptr);
+  const Bytes b = serialize_motion_asset(*asset);
+  EXPECT_EQ(get_u32(b, kAssetVersionOffset), 3u);
+  // Version 2's bytes, then the backward samples' count and records.
+  const Bytes v2 = serialize_motion_asset(*make_asset());
+  ASSERT_EQ(b.size(), v2.size() + 4 + kSampleBytes * asset->backward_samples().size());
+  EXPECT_TRUE(std::equal(v2.begin() + kAssetHeaderSize, v2.end(), b.begin() + kAssetHeaderSize));
+  EXPECT_EQ(get_u32(b, v2.size()), static_cast<uint32_t>(asset->backward_samples().size()));
+  auto loaded = read(b);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().to_string();
+  expect_same_asset(*asset, **loaded);
+  ASSERT_NE((*loaded)->backward(), nullptr);
+  // The backward walk is the cycle played in reverse, with its own samples.
+  expect_same_asset(*asset->backward(), *(*loaded)->backward());
+  EXPECT_TRUE((*loaded)->backward()->cycle().backward);
+  EXPECT_EQ(serialize_motion_asset(**loaded), b);
+}
+
+TEST(AssetFileCorruptV3, AnEmptyOrMissingBackwardSectionIsCorrupt) {
+  auto asset = make_backward_asset();
+  ASSERT_TRUE(asset);
+  const size_t v2_size = serialize_motion_asset(*make_asset()).size();
+  Bytes b = serialize_motion_asset(*asset);
+  // A count of 0: version 3 is written only with a backward walk.
+  Bytes zero(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(v2_size));
+  zero.insert(zero.end(), {0, 0, 0, 0});
+  put_u64(zero, kAssetPayloadSizeOffset, zero.size() - kAssetHeaderSize);
+  reseal(zero);
+  expect_rejected(read(zero), StatusCode::kCorrupt, "backward sample count is 0; expected at least 1");
+  // No section at all.
+  Bytes none(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(v2_size));
+  put_u64(none, kAssetPayloadSizeOffset, none.size() - kAssetHeaderSize);
+  reseal(none);
+  expect_rejected(read(none), StatusCode::kCorrupt, "backward sample count");
+}
+
 TEST(AssetFileIo, LoadRefusesANewerVersion) {
   auto asset = make_asset();
   ASSERT_TRUE(asset);
   Bytes b = serialize_motion_asset(*asset);
-  put_u32(b, kAssetVersionOffset, 3);
-  const fs::path path = test::temp_dir("asset_file") / "v3.gait";
+  put_u32(b, kAssetVersionOffset, kAssetVersion + 1);
+  const fs::path path = test::temp_dir("asset_file") / "v_next.gait";
   write_file_bytes(path, b);
   auto r = load_motion_asset(path.string());
   ASSERT_FALSE(r.ok());
@@ -587,9 +641,9 @@ TEST_F(AssetFileCorrupt, UnprintableTagIsEscaped) {
 }
 
 TEST_F(AssetFileCorrupt, NewerVersionIsUnsupported) {
-  put_u32(bytes_, kAssetVersionOffset, 3);
+  put_u32(bytes_, kAssetVersionOffset, 4);
   expect_rejected(read(bytes_), StatusCode::kUnsupported,
-                  at_byte(4) + "asset version 3 is newer than this Gait (2)");
+                  at_byte(4) + "asset version 4 is newer than this Gait (3)");
 }
 
 TEST_F(AssetFileCorrupt, VersionOneIsUnsupportedAndAsksForARebake) {
@@ -598,7 +652,7 @@ TEST_F(AssetFileCorrupt, VersionOneIsUnsupportedAndAsksForARebake) {
   put_u32(bytes_, kAssetVersionOffset, 1);
   expect_rejected(read(bytes_), StatusCode::kUnsupported,
                   at_byte(4) + "asset version 1 holds the ungraded quality");
-  expect_rejected(read(bytes_), StatusCode::kUnsupported, "rebake it with this Gait (version 2)");
+  expect_rejected(read(bytes_), StatusCode::kUnsupported, "rebake it with this Gait (version 3)");
 }
 
 TEST_F(AssetFileCorrupt, QualityTermOutsideTheUnitRangeIsRejected) {
@@ -927,10 +981,12 @@ fs::path frozen_path(int version) {
 TEST(AssetFileFrozen, V2SmallLoadsWithExpectedContents) {
   const fs::path path = frozen_path(2);
   if (const char* env = std::getenv("GAIT_REGENERATE_FROZEN"); env && std::string(env) == "1") {
-    // A version-3 writer must add asset_v3_small.gait, never overwrite this file.
-    ASSERT_EQ(kAssetVersion, 2u) << "refusing to regenerate the version-2 frozen file";
+    // Only while the writer writes this asset as version 2: a writer that has
+    // moved on must add a file of its own, never overwrite this one.
     auto asset = make_asset();
     ASSERT_TRUE(asset);
+    ASSERT_EQ(get_u32(serialize_motion_asset(*asset), kAssetVersionOffset), 2u)
+        << "refusing to regenerate the version-2 frozen file";
     fs::create_directories(path.parent_path());
     const Status s = write_motion_asset(*asset, path.string());
     ASSERT_TRUE(s.ok()) << s.to_string();
@@ -973,7 +1029,7 @@ TEST(AssetFileFrozen, V2SmallLoadsWithExpectedContents) {
 }
 
 TEST(AssetFileFrozen, CurrentWriterReproducesTheV2Bytes) {
-  if (kAssetVersion != 2) GTEST_SKIP() << "the writer has moved on to version " << kAssetVersion;
+  // An asset without a backward walk is written as version 2, as it was.
   const Bytes frozen = read_file_bytes(frozen_path(2));
   ASSERT_FALSE(frozen.empty()) << frozen_path(2) << " is missing";
   auto asset = make_asset();

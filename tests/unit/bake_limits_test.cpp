@@ -1,5 +1,6 @@
 // The bake's limits: worker threads capped at 4 x the hardware threads, and
-// one progress bar for the whole bake (grid and refinement).
+// one progress bar for the whole bake (grid and refinement, of the forward
+// walk and the backward one).
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -77,8 +78,10 @@ TEST(BakeLimits, OneProgressBarReachesItsEndOnceAtTheEnd) {
       }
     }
     EXPECT_EQ(ends, 1) << "refine " << refine << ": the bar reached its end " << ends << " times";
-    EXPECT_EQ(calls.back().first, st.samples);
-    EXPECT_EQ(calls.back().second, st.samples);
+    // The bar covers the backward walk's samples too.
+    EXPECT_EQ(calls.back().first, st.samples + st.backward_samples);
+    EXPECT_EQ(calls.back().second, st.samples + st.backward_samples);
+    EXPECT_GT(st.backward_samples, 0);
     if (refine > 0) EXPECT_GT(st.refined_samples, 0);
   }
 }

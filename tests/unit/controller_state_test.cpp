@@ -324,7 +324,8 @@ TEST(ControllerState, BadBlobsAreRefusedAndChangeNothing) {
   // checks of the values, not only by the checksum.
   v = good;
   const uint32_t nan_bits = 0x7fc00000u;
-  std::memcpy(&v[40 + 2], &nan_bits, 4);  // settings.max_speed (after two enum bytes)
+  // settings.max_speed (after the walk's direction flag and two enum bytes)
+  std::memcpy(&v[40 + 3], &nan_bits, 4);
   uint64_t h = 14695981039346656037ull;
   for (size_t i = 40; i < v.size(); ++i) h = (h ^ v[i]) * 1099511628211ull;
   std::memcpy(&v[32], &h, 8);

@@ -48,6 +48,8 @@ void put_u64_at(std::vector<uint8_t>& bytes, size_t at, uint64_t v) {
   for (int k = 0; k < 8; ++k) bytes[at + k] = static_cast<uint8_t>(v >> (8 * k));
 }
 
+void write_samples(std::span<const QualitySample> samples, ByteWriter& w);
+
 void write_payload(const MotionAsset& asset, ByteWriter& w) {
   const Cycle& c = asset.cycle();
   const Skeleton& sk = c.skeleton;
@@ -94,7 +96,13 @@ void write_payload(const MotionAsset& asset, ByteWriter& w) {
   }
   w.i32(box.refine_levels);
 
-  const std::span<const QualitySample> samples = asset.samples();
+  write_samples(asset.samples(), w);
+  // Version 3: the backward walk's samples (an asset without one is
+  // written as version 2).
+  if (!asset.backward_samples().empty()) write_samples(asset.backward_samples(), w);
+}
+
+void write_samples(std::span<const QualitySample> samples, ByteWriter& w) {
   w.u32(static_cast<uint32_t>(samples.size()));
   for (const QualitySample& q : samples) {
     w.f32(q.params.turn);
@@ -123,7 +131,7 @@ std::vector<uint8_t> serialize_motion_asset(const MotionAsset& asset) {
   std::vector<uint8_t> bytes;
   ByteWriter w(&bytes);
   for (char ch : kAssetTag) w.u8(static_cast<uint8_t>(ch));
-  w.u32(kAssetVersion);
+  w.u32(asset.backward_samples().empty() ? 2u : kAssetVersion);
   w.u32(0);  // flags
   w.u64(0);  // payload size, patched below
   w.u64(0);  // content hash, patched below

@@ -75,24 +75,17 @@ bool same_validity(const QualitySample& a, const QualitySample& b) {
 
 }  // namespace
 
-Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  GAIT_RETURN_IF_ERROR(validate(o.box));
-  Result<std::shared_ptr<const MotionAsset>> prepared = MotionAsset::prepare(cycle, o.settings);
-  if (!prepared.ok()) return prepared.status();
-  const MotionAsset& rig = **prepared;
-  const ParamBox& box = o.box;
-  if (1LL * box.turn.count * box.stride.count * box.facing.count * box.cadence.count > 20'000'000)
-    return Status{StatusCode::kOutOfRange, "box: the parameter grid has over 20 million points"};
-  if (o.threads < 0 || o.threads > max_bake_threads())
-    return Status{StatusCode::kOutOfRange,
-                  "bake: threads " + std::to_string(o.threads) + " is outside 0.." +
-                      std::to_string(max_bake_threads()) + " (4 x the " +
-                      std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
-                      " hardware threads; 0 = all of them)"};
-  const int threads =
-      o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
+// The samples of `box` on one prepared cycle: the grid, then the
+// refinement near the valid boundary. Progress is reported as part of one
+// bar: `done_before` samples before these, and `after` more to come after
+// them (known in advance: the next pass's grid); the bar's end is reported
+// only when `last`.
+static Status sample_box(const MotionAsset& rig, const ParamBox& box, int threads,
+                  const std::function<void(int, int)>& progress, int done_before, int after,
+                  bool last, std::vector<QualitySample>* out, int* refined_out) {
+  std::function<void(int, int)> report;
+  if (progress)
+    report = [&](int done, int total) { progress(done_before + done, done_before + total + after); };
   // 1. The grid, cadence fastest (ParamBox::grid_index).
   std::vector<DeformParams> params;
   params.reserve(box.grid_count());
@@ -105,7 +98,7 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
   const int grid = static_cast<int>(params.size());
   std::vector<QualitySample> samples;
   GAIT_RETURN_IF_ERROR(evaluate_all(rig, params, &samples, threads, 0, grid,
-                                    /*last=*/box.refine_levels <= 0, o.progress));
+                                    /*last=*/last && box.refine_levels <= 0, report));
 
   // 2. Refinement: bisect between grid neighbours (along turn, stride and
   // facing) whose validity differs, `refine_levels` times, keeping the half
@@ -140,15 +133,15 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
   // Every level evaluates one midpoint per edge: the whole bake's total is
   // known now, and the one progress bar goes on to it.
   const int total = grid + static_cast<int>(edges.size()) * std::max(0, box.refine_levels);
-  if (o.progress && box.refine_levels > 0 && edges.empty()) o.progress(grid, grid);
+  if (report && last && box.refine_levels > 0 && edges.empty()) report(grid, grid);
   for (int level = 0; level < box.refine_levels && !edges.empty(); ++level) {
     std::vector<DeformParams> mids;
     mids.reserve(edges.size());
     for (const Edge& e : edges) mids.push_back(mid(e.valid_side, e.invalid_side));
     std::vector<QualitySample> out;
     GAIT_RETURN_IF_ERROR(evaluate_all(rig, mids, &out, threads, static_cast<int>(samples.size()),
-                                      total, /*last=*/level + 1 == box.refine_levels,
-                                      o.progress));
+                                      total, /*last=*/last && level + 1 == box.refine_levels,
+                                      report));
     for (size_t i = 0; i < edges.size(); ++i) {
       if (out[i].valid()) edges[i].valid_side = mids[i];
       else edges[i].invalid_side = mids[i];
@@ -157,18 +150,60 @@ Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
     refined += static_cast<int>(out.size());
   }
 
+  *refined_out = refined;
+  *out = std::move(samples);
+  return Status::Ok();
+}
+
+Result<BakeResult> bake(const Cycle& cycle, const BakeOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  GAIT_RETURN_IF_ERROR(validate(o.box));
+  Result<std::shared_ptr<const MotionAsset>> prepared = MotionAsset::prepare(cycle, o.settings);
+  if (!prepared.ok()) return prepared.status();
+  const MotionAsset& rig = **prepared;
+  const ParamBox& box = o.box;
+  if (1LL * box.turn.count * box.stride.count * box.facing.count * box.cadence.count > 20'000'000)
+    return Status{StatusCode::kOutOfRange, "box: the parameter grid has over 20 million points"};
+  if (o.threads < 0 || o.threads > max_bake_threads())
+    return Status{StatusCode::kOutOfRange,
+                  "bake: threads " + std::to_string(o.threads) + " is outside 0.." +
+                      std::to_string(max_bake_threads()) + " (4 x the " +
+                      std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+                      " hardware threads; 0 = all of them)"};
+  const int threads =
+      o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // 1. The forward walk's samples; 2. the same box on the walk played
+  // backward.
+  std::vector<QualitySample> samples, backward;
+  int refined = 0, backward_refined = 0;
+  const int backward_grid = o.backward ? box.grid_count() : 0;
+  GAIT_RETURN_IF_ERROR(sample_box(rig, box, threads, o.progress, 0, backward_grid,
+                                  /*last=*/!o.backward, &samples, &refined));
+  if (o.backward) {
+    Result<std::shared_ptr<const MotionAsset>> back =
+        MotionAsset::prepare(reversed(cycle), o.settings);
+    if (!back.ok()) return back.status();
+    GAIT_RETURN_IF_ERROR(sample_box(**back, box, threads, o.progress,
+                                    static_cast<int>(samples.size()), 0, /*last=*/true,
+                                    &backward, &backward_refined));
+  }
+
   BakeResult result;
   BakeStats& st = result.stats;
   st.samples = static_cast<int>(samples.size());
-  st.grid_samples = grid;
+  st.grid_samples = box.grid_count();
   st.refined_samples = refined;
+  st.backward_samples = static_cast<int>(backward.size());
+  st.backward_refined_samples = backward_refined;
+  for (const QualitySample& q : backward) st.backward_valid += q.valid();
   st.threads = threads;
   for (const QualitySample& q : samples) {
     if (q.valid()) ++st.valid;
     else ++st.discarded[static_cast<int>(q.reason)];
   }
   Result<std::shared_ptr<const MotionAsset>> asset =
-      MotionAsset::create(cycle, o.settings, box, std::move(samples));
+      MotionAsset::create(cycle, o.settings, box, std::move(samples), std::move(backward));
   if (!asset.ok()) return asset.status();
   result.asset = *asset;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

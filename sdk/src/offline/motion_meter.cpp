@@ -92,12 +92,16 @@ void MotionMeter::add_tick(const Controller& c, bool count) {
       // Ankle in Landing, ankle and toe in Supporting, toe in Departing:
       // across a tick at both ends of which the point is in contact (the
       // tick that lands a foot ends its swing; the one that lifts it starts
-      // the next).
+      // the next). Walking backward the toe lands first and the heel leaves
+      // last: toe in Landing, ankle in Departing.
       const FootPhase was = prev_phase_[s];
-      const bool ankle = (ph == FootPhase::kLanding || ph == FootPhase::kSupporting) &&
-                         (was == FootPhase::kLanding || was == FootPhase::kSupporting);
-      const bool toe = (ph == FootPhase::kSupporting || ph == FootPhase::kDeparting) &&
-                       (was == FootPhase::kSupporting || was == FootPhase::kDeparting);
+      const bool back = c.walking_backward();
+      const FootPhase heel_phase = back ? FootPhase::kDeparting : FootPhase::kLanding;
+      const FootPhase toe_phase = back ? FootPhase::kLanding : FootPhase::kDeparting;
+      const bool ankle = (ph == heel_phase || ph == FootPhase::kSupporting) &&
+                         (was == heel_phase || was == FootPhase::kSupporting);
+      const bool toe = (ph == FootPhase::kSupporting || ph == toe_phase) &&
+                       (was == FootPhase::kSupporting || was == toe_phase);
       if (have_prev_) {
         for (int p = 0; p < 2; ++p) {
           if (!(p == 0 ? ankle : toe) || !(h[p] < kSkateHeight)) continue;

@@ -472,6 +472,9 @@ std::vector<PathSpec> standard_scenarios(int random_count) {
     p->facing = 60.0f * kPi / 180.0f;
     p = add("strafe_90_at_0.6", {{0.0f, 5.0f}}, 0.6f);
     p->facing = -0.5f * kPi;
+    // Backing 5 m along +Z while facing -Z: the backward walk.
+    p = add("backward_0.6", {{0.0f, 5.0f}}, 0.6f);
+    p->facing = kPi;
   }
   {
     // Clicked targets that change the direction by 90 and 180 degrees

@@ -90,7 +90,7 @@ Result<uint64_t> check_header(std::span<const uint8_t> head, uint64_t file_size,
                       "minimum quality would select other samples than it says); rebake it "
                       "with this Gait (version " +
                       std::to_string(kAssetVersion) + ")"};
-  if (version < kAssetVersion)
+  if (version < kOldestAssetVersion)
     return Status{StatusCode::kUnsupported,
                   source + ": byte " + std::to_string(kAssetVersionOffset) +
                       ": asset version " + std::to_string(version) +
@@ -364,14 +364,21 @@ Status read_box(PayloadReader& r, ParamBox* box) {
   return Status::Ok();
 }
 
-Status read_samples(PayloadReader& r, std::vector<QualitySample>* samples) {
+// `kind` names the list in messages: "sample" or "backward sample".
+Status read_samples(PayloadReader& r, std::vector<QualitySample>* samples,
+                    const char* kind = "sample", uint32_t min_count = 0) {
   uint32_t n = 0;
-  GAIT_RETURN_IF_ERROR(r.count(&n, kSampleBytes, 0, [] { return str("sample count"); }));
+  const uint64_t at = r.pos();
+  GAIT_RETURN_IF_ERROR(
+      r.count(&n, kSampleBytes, 0, [kind] { return std::string(kind) + " count"; }));
+  if (n < min_count)
+    return r.error(at, std::string(kind) + " count is " + std::to_string(n) + "; expected at least " +
+                           std::to_string(min_count));
   samples->resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     QualitySample& q = (*samples)[i];
-    auto label = [i](const char* what) {
-      return [i, what] { return "sample " + std::to_string(i) + " " + what; };
+    auto label = [i, kind](const char* what) {
+      return [i, what, kind] { return std::string(kind) + " " + std::to_string(i) + " " + what; };
     };
     GAIT_RETURN_IF_ERROR(r.f32(&q.params.turn, label("params.turn")));
     GAIT_RETURN_IF_ERROR(r.f32(&q.params.stride, label("params.stride")));
@@ -385,7 +392,7 @@ Status read_samples(PayloadReader& r, std::vector<QualitySample>* samples) {
     uint8_t reason = 0;
     GAIT_RETURN_IF_ERROR(r.u8(&reason, label("reason")));
     if (reason >= kDiscardReasonCount)
-      return r.error(r.pos() - 1, "sample " + std::to_string(i) + " reason is " +
+      return r.error(r.pos() - 1, std::string(kind) + " " + std::to_string(i) + " reason is " +
                                       std::to_string(reason) + "; expected 0.." +
                                       std::to_string(kDiscardReasonCount - 1));
     q.reason = static_cast<DiscardReason>(reason);
@@ -431,19 +438,22 @@ Result<std::shared_ptr<const MotionAsset>> read_motion_asset(std::span<const uin
   Cycle cycle;
   QualitySettings settings;
   ParamBox box;
-  std::vector<QualitySample> samples;
+  std::vector<QualitySample> samples, backward;
+  const uint32_t version = load_u32(bytes.data() + kAssetVersionOffset);
   GAIT_RETURN_IF_ERROR(read_skeleton(r, &cycle.skeleton));
   GAIT_RETURN_IF_ERROR(read_leg_map(r, cycle.joint_count(), &cycle.legs));
   GAIT_RETURN_IF_ERROR(read_frames(r, &cycle));
   GAIT_RETURN_IF_ERROR(read_settings(r, &settings));
   GAIT_RETURN_IF_ERROR(read_box(r, &box));
   GAIT_RETURN_IF_ERROR(read_samples(r, &samples));
+  if (version >= 3)
+    GAIT_RETURN_IF_ERROR(read_samples(r, &backward, "backward sample", /*min_count=*/1));
   if (r.left() != 0)
     return r.error(r.pos(), "trailing garbage: " + std::to_string(r.left()) +
                                 " bytes inside the payload after the last sample");
 
   Result<std::shared_ptr<const MotionAsset>> asset =
-      MotionAsset::create(std::move(cycle), settings, box, std::move(samples));
+      MotionAsset::create(std::move(cycle), settings, box, std::move(samples), std::move(backward));
   if (!asset.ok())
     return Status{StatusCode::kCorrupt,
                   source + ": asset content is invalid: " + asset.status().message()};

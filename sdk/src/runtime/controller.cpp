@@ -87,8 +87,30 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   c->index_ = std::move(index);
   c->asset_ = &c->index_->asset();
   c->settings_ = s;
+  c->derive_walk();
+  // The backward walk, when the index has one: derived the same way and
+  // kept aside until the character turns round to it (turn_round()).
+  if (s.mode == ControllerMode::kGait && c->index_->backward()) {
+    c->other_.index = c->index_->backward();
+    c->swap_walks();
+    c->derive_walk();
+    c->swap_walks();
+  }
   const Cycle& cy = c->asset_->cycle();
-  c->v0_ = cy.cycle_length() / cy.duration();
+  c->layout_ = std::allocate_shared<const PoseLayout>(
+      std::pmr::polymorphic_allocator<PoseLayout>(memory), *c->asset_, memory);
+  c->local_.resize(cy.joint_count());
+  c->layout_->fill_constant_locals(*c->asset_, c->local_);
+  if (cy.joint_count() > kStackJoints)
+    c->fk_scratch_.resize(pose_scratch_floats(cy.joint_count()));
+  c->model_.resize(cy.joint_count());
+  c->reset();
+  return c;
+}
+
+void Controller::derive_walk() {
+  const Cycle& cy = asset_->cycle();
+  v0_ = cy.cycle_length() / cy.duration();
   // Where to stand: the middle of each double-support interval (both feet
   // down); a clip without double support stands where a foot lands.
   const int n = cy.frame_count;
@@ -102,37 +124,90 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
     if (!both(f) || both(f - 1)) continue;
     int len = 0;
     while (len < n && both(f + len)) ++len;
-    c->stand_frames_[found++] = std::fmod(f + 0.5f * (len - 1), static_cast<float>(n));
+    stand_frames_[found++] = std::fmod(f + 0.5f * (len - 1), static_cast<float>(n));
   }
   if (found == 0) {
-    c->stand_frames_[0] = static_cast<float>(c->asset_->timeline(Side::kLeft).support_start);
-    c->stand_frames_[1] = static_cast<float>(c->asset_->timeline(Side::kRight).support_start);
+    stand_frames_[0] = static_cast<float>(asset_->timeline(Side::kLeft).support_start);
+    stand_frames_[1] = static_cast<float>(asset_->timeline(Side::kRight).support_start);
   } else if (found == 1) {
-    c->stand_frames_[1] = c->stand_frames_[0];
+    stand_frames_[1] = stand_frames_[0];
   }
   // Where the chest faces at each stand frame, against the path heading:
   // the source root's yaw there and the chest's in the root frame.
   for (int k = 0; k < 2; ++k) {
-    const float u = c->stand_frames_[k];
+    const float u = stand_frames_[k];
     float yaw = sample_root(cy, u).yaw;
-    if (c->asset_->chest() != kNoJoint) {
-      const Vec3 f = c->fk_model_at(c->asset_->chest(), u).rotation * c->asset_->chest_forward();
+    if (asset_->chest() != kNoJoint) {
+      const Vec3 f = fk_model_at(asset_->chest(), u).rotation * asset_->chest_forward();
       yaw += std::atan2(f.x, f.z);
     }
-    c->stand_facing_[k] = wrap_angle(yaw);
+    stand_facing_[k] = wrap_angle(yaw);
   }
-  c->layout_ = std::allocate_shared<const PoseLayout>(
-      std::pmr::polymorphic_allocator<PoseLayout>(memory), *c->asset_, memory);
-  c->local_.resize(cy.joint_count());
-  c->layout_->fill_constant_locals(*c->asset_, c->local_);
-  if (cy.joint_count() > kStackJoints)
-    c->fk_scratch_.resize(pose_scratch_floats(cy.joint_count()));
-  c->model_.resize(cy.joint_count());
-  c->reset();
-  return c;
+  // The cycle's own mean facing over its frames, so that the path root faces
+  // where the body does on average (a circular mean of the root yaws).
+  float sx = 0.0f, sz = 0.0f;
+  for (int i = 0; i < cy.frame_count; ++i) {
+    sx += std::sin(cy.root[i].yaw);
+    sz += std::cos(cy.root[i].yaw);
+  }
+  chord_yaw_ = std::atan2(sx, sz);
+}
+
+void Controller::swap_walks() {
+  std::swap(index_, other_.index);
+  asset_ = &index_->asset();
+  std::swap(v0_, other_.v0);
+  std::swap(chord_yaw_, other_.chord_yaw);
+  for (int k = 0; k < 2; ++k) {
+    std::swap(stand_frames_[k], other_.stand_frames[k]);
+    std::swap(stand_facing_[k], other_.stand_facing[k]);
+  }
+}
+
+void Controller::turn_round() {
+  // The body stays where it is: the same pose at the mirrored frame, the
+  // root where it was, each foot on the lock it stands on (a lock is the
+  // foot as the cycle places it, the same in either walk).
+  const Transform root = ::gait::root_transform(asset_->cycle(), params_, path_, u_);
+  const float chord_from = chord_yaw_;
+  swap_walks();
+  backward_ = !backward_;
+  const Cycle& c = asset_->cycle();
+  const float n = static_cast<float>(c.frame_count);
+  u_ = wrap_frames(n - u_, n);
+  stand_at_ = u_;
+  params_.turn = -params_.turn;
+  target_.turn = -target_.turn;
+  path_.heading = wrap_angle(yaw_of(root.rotation) - sample_root(c, u_).yaw - params_.facing);
+  smooth_.heading = wrap_angle(smooth_.heading + chord_from - chord_yaw_);
+  for (int s = 0; s < kSideCount; ++s) {
+    const bool down = locked_[s] || held_[s];
+    const FootPhase ph = phase_state(*asset_, static_cast<Side>(s), u_).phase;
+    // Landing holds the foot on the lock it stands on; a foot in contact
+    // stays locked there.
+    held_[s] = ph == FootPhase::kLanding && down;
+    locked_[s] = ph != FootPhase::kLanding && ph != FootPhase::kFlying && down;
+  }
+  update_phases();
+  for (ParamIndex::Context& q : queries_) q = {};
+  last_query_ = {};
+  since_query_ = 1e9f;
+  pivot_ = false;
+  pivot_failed_ = false;
+}
+
+bool Controller::wants_backward(Vec2 velocity, float speed, float heading) const {
+  // A character that stands, or is asked to, keeps the walk it has.
+  if (speed < std::max(settings_.stand_speed, slowest_walk())) return backward_;
+  const float off = std::abs(wrap_angle(std::atan2(velocity.x, velocity.y) - heading));
+  return off > (backward_ ? kBackwardLeave : kBackwardEnter);
 }
 
 void Controller::reset() {
+  if (backward_) {  // as created: walking forward
+    swap_walks();
+    backward_ = false;
+  }
   body_lag_ = Vec2(0.0f);
   twist_ = 0.0f;
   u_ = stand_frames_[0];
@@ -243,6 +318,14 @@ FootLock Controller::fk_lock_at(Side s, const Transform& root, float u) const {
   const Transform m = fk_model_at(asset_->cycle().legs.leg(s).foot, u);
   return {transform_point(root, m.translation), glm::normalize(root.rotation * m.rotation),
           m.rotation};
+}
+
+Vec3 Controller::toe_at(Side s, const FootLock& foot, float u) const {
+  const int tip = asset_->leg(s).tip;
+  if (tip == kNoJoint) return foot.position;
+  const Transform f = fk_model_at(asset_->cycle().legs.leg(s).foot, u);
+  return foot.position +
+         foot.rotation * (glm::conjugate(f.rotation) * (fk_model_at(tip, u).translation - f.translation));
 }
 
 float Controller::turn_error(float travel) const {
@@ -385,7 +468,10 @@ void Controller::update_target(Vec2 velocity, float heading) {
   // facing neighbour does not qualify is kept as it is: the few degrees of
   // chord_yaw_ that straighten the source's own askew walk are added here,
   // at most |chord_yaw_| (5 degrees at most) past the sample.
-  const float straighten = std::min(std::abs(chord_yaw_), kMaxStraighten);
+  // (A backward cycle's chord faces against the path: its askew part is
+  // what it lacks of pi.)
+  const float askew = asset_->cycle().backward ? wrap_angle(chord_yaw_ - kPi) : chord_yaw_;
+  const float straighten = std::min(std::abs(askew), kMaxStraighten);
   target_.facing = wrap_angle(
       target_.facing +
       std::clamp(wrap_angle(facing - target_.facing), -straighten, straighten));
@@ -397,6 +483,17 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   if (settings_.max_speed > 0.0f) speed = std::min(speed, settings_.max_speed);
   // Slower than the slowest walk the quality space gives, the character
   // stands: it never walks faster than asked.
+  // Asked to go the other way from where the chest is to face, the
+  // character walks backward: it stops, turns round to its backward walk
+  // where it stands, and goes on (and so back again).
+  if (other_.index && wants_backward(velocity, speed, heading) != backward_) {
+    if (state_ == LocomotionState::kStanding) {
+      turn_round();
+    } else {
+      velocity = Vec2(0.0f);
+      speed = 0.0f;
+    }
+  }
   bool want_stand = speed < std::max(settings_.stand_speed, slowest_walk());
   const Cycle& c = asset_->cycle();
   const float n = static_cast<float>(c.frame_count);
@@ -569,6 +666,14 @@ unsigned Controller::update_phases() {
     // the Landing no longer move the heel on the ground.
     if (ph.phase == FootPhase::kLanding && !held_[s]) {
       locks_[s] = landing_lock(static_cast<Side>(s), ph);
+      // Backward, a Landing foot is on its toe, and a standing character's
+      // stays where it stands (the lock predicted at rest is where the
+      // source's toe would be when the foot is flat, not where it is).
+      if (ph.backward && state_ == LocomotionState::kStanding) {
+        const Vec3 shift = toe_at(static_cast<Side>(s), fk_lock_at(static_cast<Side>(s), path_, params_, u_), u_) -
+                           toe_at(static_cast<Side>(s), locks_[s], u_ + ph.frames_to_support);
+        locks_[s].position += Vec3(shift.x, 0.0f, shift.z);
+      }
       held_[s] = true;
     }
   }
@@ -595,8 +700,12 @@ Vec3 Controller::landing_offset(Side s, const PhaseState& ph) const {
   const FootLock lock = landing_lock(s, body, u_, ph.frames_to_support);
   const float ahead = std::max(ph.frames_to_support - landing, 0.0f);
   advance_path(asset_->cycle(), params_, u_, u_ + ahead, &body);
-  const Vec3 down = fk_lock_at(s, body, params_, u_ + ahead).position;
-  return {lock.position.x - down.x, 0.0f, lock.position.z - down.z};
+  const FootLock down = fk_lock_at(s, body, params_, u_ + ahead);
+  // Backward the toe comes down first: it is the toe that is aimed, where
+  // it will be when Supporting starts.
+  const Vec3 d = ph.backward ? toe_at(s, lock, u_ + ph.frames_to_support) - toe_at(s, down, u_ + ahead)
+                             : lock.position - down.position;
+  return {d.x, 0.0f, d.z};
 }
 
 FootLock Controller::landing_lock(Side s, const PhaseState& ph) const {
@@ -649,7 +758,7 @@ void Controller::update_locks(const PathState& before, float u_before, float du)
   // lifting foot carries into the air does not grow without bound while a
   // sharp turn swings the body round the toe.
   for (int s = 0; s < kSideCount; ++s) {
-    if (!locked_[s] || phases_[s].phase != FootPhase::kDeparting) continue;
+    if (!locked_[s] || phases_[s].phase != FootPhase::kDeparting || phases_[s].backward) continue;
     const float forced = smoothstep01((phases_[s].progress - kContactForceFrom) /
                                       (1.0f - kContactForceFrom));
     if (!(forced > 0.0f)) continue;
@@ -955,7 +1064,9 @@ void Controller::pose_body(float dt) {
   // toward the animated foot just far enough (give_way()) to clear them, and
   // stays held when even the animated foot would not.
   for (int s = 0; s < kSideCount; ++s) {
-    if (!in[s].hold_to_lift || in[s].phase.phase != FootPhase::kDeparting) continue;
+    if (!in[s].hold_to_lift || in[s].phase.phase != FootPhase::kDeparting ||
+        in[s].phase.backward)
+      continue;
     if (legs_clear(fk, rep, radii, s, 0.0f)) continue;
     // (fk[] is lowered by the pelvis drop; the goals are not.)
     const Vec3 from = rep.goal[s].position,

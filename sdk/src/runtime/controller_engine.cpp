@@ -152,15 +152,6 @@ void Controller::finish_tick() {
 
 void Controller::reset_engine_state() {
   smooth_ = path_;
-  // The cycle's own mean facing over its frames, so that the path root faces
-  // where the body does on average (a circular mean of the root yaws).
-  const Cycle& c = asset_->cycle();
-  float sx = 0.0f, sz = 0.0f;
-  for (int i = 0; i < c.frame_count; ++i) {
-    sx += std::sin(c.root[i].yaw);
-    sz += std::cos(c.root[i].yaw);
-  }
-  chord_yaw_ = std::atan2(sx, sz);
   gathered_ = 0.0f;
   event_count_ = 0;
   events_dropped_ = 0;

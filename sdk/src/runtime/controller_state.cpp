@@ -75,7 +75,7 @@ template <class V> void fields(V& v, FootLock& x) { v(x.position); v(x.rotation)
 template <class V> void fields(V& v, Outcome& x) {
   v(x.speed_along); v(x.speed_across); v(x.turn_rate); v(x.facing_offset);
 }
-template <class V> void fields(V& v, PhaseState& x) { v(x.phase); v(x.progress); v(x.frames_to_support); }
+template <class V> void fields(V& v, PhaseState& x) { v(x.phase); v(x.progress); v(x.frames_to_support); v(x.backward); }
 template <class V> void fields(V& v, FootState& x) {
   v(x.phase); v(x.locked); v(x.contact_part); v(x.contact); v(x.lock_position);
   v(x.ankle_position); v(x.ik_residual);
@@ -258,8 +258,13 @@ struct Pass {
 
 template <class Visitor>
 void Controller::visit_state(Visitor& v) {
+  // Which walk it walks, first: load_state() reads it before the rest, and
+  // turns round to it (the walks share the frame count; a query's sample
+  // is bounded by the larger of their sample counts).
+  v(backward_);
   const float n = static_cast<float>(asset_->cycle().frame_count);
-  const int samples = static_cast<int>(asset_->samples().size());
+  const int samples = static_cast<int>(std::max(
+      asset_->samples().size(), other_.index ? other_.index->asset().samples().size() : 0));
   auto frame = [n](float u) { return u >= 0.0f && u < n; };
   auto sample_or_none = [samples](int s) { return s >= -1 && s < samples; };
   // Settings and level of detail.
@@ -352,7 +357,7 @@ Status Controller::save_state(std::span<uint8_t> out, size_t* size) const {
   std::memcpy(out.data(), kTag, sizeof kTag);
   put(out.data() + 8, kControllerStateVersion);
   put(out.data() + 12, static_cast<uint32_t>(joint_count()));
-  put(out.data() + 16, index_->fingerprint());
+  put(out.data() + 16, index().fingerprint());
   put(out.data() + 24, static_cast<uint64_t>(need - kHeaderBytes));
   put(out.data() + 32, fnv1a(out.data() + kHeaderBytes, need - kHeaderBytes));
   return Status::Ok();
@@ -374,13 +379,13 @@ Status Controller::load_state(std::span<const uint8_t> blob) {
                                           std::to_string(kControllerStateVersion)};
   const uint32_t joints = get<uint32_t>(blob.data() + 12);
   const uint64_t fingerprint = get<uint64_t>(blob.data() + 16);
-  if (joints != static_cast<uint32_t>(joint_count()) || fingerprint != index_->fingerprint()) {
+  if (joints != static_cast<uint32_t>(joint_count()) || fingerprint != index().fingerprint()) {
     char text[160];
     std::snprintf(text, sizeof text,
                   "load_state: the state belongs to another asset or index (%u joints, fingerprint "
                   "%016llx; this controller's: %d joints, %016llx)",
                   joints, static_cast<unsigned long long>(fingerprint), joint_count(),
-                  static_cast<unsigned long long>(index_->fingerprint()));
+                  static_cast<unsigned long long>(index().fingerprint()));
     return {StatusCode::kInvalidArgument, text};
   }
   const uint64_t payload = get<uint64_t>(blob.data() + 24);
@@ -397,16 +402,26 @@ Status Controller::load_state(std::span<const uint8_t> blob) {
     if (r.error.empty() && r.at != r.end) r.fail("bytes left over after the last member");
     if (!r.error.empty()) return corrupt(r.error);  // only in the checking pass
     if (!assign) {
+
       // The settings as a whole, and the level of detail.
       ControllerSettings s = settings_;
       ControllerLod l = lod_;
       Reader rs{begin, begin, begin + payload, true, joint_count(), {}};
+      bool back = false;  // the first member (visit_state())
+      rs(back);
       fields(rs, s);
       fields(rs, l);
       const Status ok = validate(s);
       if (!ok.ok()) return corrupt(ok.message());
       if (!(l.tick_interval >= 0.0f && l.tick_interval <= 1.0f))
         return corrupt("the level of detail's tick_interval is out of range");
+      // The walk it saved, before the members that belong to it are read.
+      if (back && !backward_ && !other_.index)
+        return corrupt("the state walks backward; this controller has no backward walk");
+      if (back != backward_) {
+        swap_walks();
+        backward_ = back;
+      }
     }
   }
   return Status::Ok();

@@ -1,6 +1,8 @@
 #include "gait/runtime/cycle.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 namespace gait {
@@ -45,6 +47,45 @@ Status Cycle::validate() const {
     if (!(std::abs(r.x) <= 1e4f) || !(std::abs(r.z) <= 1e4f) || !std::isfinite(r.yaw))
       return {StatusCode::kInvalidArgument, "cycle root trajectory is not finite or beyond 10 km"};
   return Status::Ok();
+}
+
+Cycle reversed(const Cycle& f) {
+  Cycle r;
+  r.skeleton = f.skeleton;
+  r.legs = f.legs;
+  r.fps = f.fps;
+  r.backward = !f.backward;
+  const int n = f.frame_count;
+  r.frame_count = n;
+  if (n <= 0 || f.root.size() != static_cast<size_t>(n) + 1) return r;  // validate() says why
+  const size_t j = static_cast<size_t>(f.joint_count());
+  if (f.locals.size() == static_cast<size_t>(n) * j) {
+    r.locals.resize(f.locals.size());
+    for (int i = 0; i < n; ++i) {
+      const auto src = f.frame((n - i) % n);
+      std::copy(src.begin(), src.end(), r.locals.begin() + static_cast<std::ptrdiff_t>(i * j));
+    }
+  }
+  // rho'_i = R_pi (rho_{N-i} - rho_N): root'[0] is at the origin, and the
+  // step from i to i + 1 is the forward step from N - i - 1 to N - i.
+  const RootFrame& end = f.root[static_cast<size_t>(n)];
+  r.root.resize(f.root.size());
+  for (int i = 0; i <= n; ++i) {
+    const RootFrame& a = f.root[static_cast<size_t>(n - i)];
+    r.root[static_cast<size_t>(i)] = {end.x - a.x, end.z - a.z, wrap_angle(a.yaw + kPi)};
+  }
+  auto swap = [](FootPhase p) {
+    return p == FootPhase::kLanding     ? FootPhase::kDeparting
+           : p == FootPhase::kDeparting ? FootPhase::kLanding
+                                        : p;
+  };
+  for (int s = 0; s < kSideCount; ++s) {
+    if (f.phases[s].size() != static_cast<size_t>(n)) continue;
+    r.phases[s].resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i)  // a phase labels a frame, as the locals do
+      r.phases[s][static_cast<size_t>(i)] = swap(f.phases[s][static_cast<size_t>((n - i) % n)]);
+  }
+  return r;
 }
 
 }  // namespace gait

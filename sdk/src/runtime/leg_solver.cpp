@@ -89,6 +89,7 @@ PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
   // Phase boundaries are whole frames; the phase at u is that of floor(u).
   const int f = std::min(static_cast<int>(w), c.frame_count - 1);
   st.phase = c.phase(s, f);
+  st.backward = c.backward;
   auto progress = [&](int start, int end) {
     const float len = circular_span(static_cast<float>(start), static_cast<float>(end), n);
     return len > 0.0f ? circular_span(static_cast<float>(start), w, n) / len : 0.0f;
@@ -116,6 +117,25 @@ PhaseState phase_state(const MotionAsset& asset, Side s, float u) {
 FootTarget foot_target(const PhaseState& ph, const FootTarget& fk,
                        const Quat& fk_source_rotation, const FootLock& lock,
                        const Vec3& tip_local, bool hold_to_lift) {
+  if (ph.backward && ph.phase == FootPhase::kLanding) {
+    // The toe comes down first: held over the lock's toe while the foot
+    // rolls down about it.
+    const float w = smoothstep(ph.progress);
+    const Quat roll = glm::conjugate(lock.source_rotation) * fk_source_rotation;
+    const Quat rot = nlerp(fk.rotation, glm::normalize(lock.rotation * roll), w);
+    const Vec3 locked_toe = lock.position + lock.rotation * tip_local;
+    const Vec3 fk_toe = fk.position + fk.rotation * tip_local;
+    const Vec3 toe(locked_toe.x, fk_toe.y + (locked_toe.y - fk_toe.y) * w, locked_toe.z);
+    return {toe - rot * tip_local, rot};
+  }
+  if (ph.backward && ph.phase == FootPhase::kDeparting) {
+    // The heel leaves last: the ankle stays over the lock while the foot
+    // turns up into the animation.
+    const float w = smoothstep(1.0f - ph.progress);
+    return {Vec3(lock.position.x, fk.position.y + (lock.position.y - fk.position.y) * w,
+                 lock.position.z),
+            nlerp(fk.rotation, lock.rotation, w)};
+  }
   switch (ph.phase) {
     case FootPhase::kFlying:
       return fk;
@@ -274,7 +294,8 @@ Status repair_legs(LegPose fk[kSideCount], const FootGoalInput in[kSideCount],
   // the animated foot just enough to be reached, rather than leave the leg
   // short of it.
   for (int s = 0; s < kSideCount; ++s) {
-    const bool held = in[s].hold_to_lift && in[s].phase.phase == FootPhase::kDeparting;
+    const bool held = in[s].hold_to_lift && in[s].phase.phase == FootPhase::kDeparting &&
+                      !in[s].phase.backward;
     const bool carried = in[s].phase.phase == FootPhase::kFlying &&
                          (in[s].air_offset != Vec3(0.0f) || in[s].landing_offset != Vec3(0.0f));
     if (!held && !carried) continue;

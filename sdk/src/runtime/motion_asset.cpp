@@ -238,8 +238,17 @@ Status validate(const ParamBox& box) {
 }
 
 Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
-    Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples) {
+    Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples,
+    std::vector<QualitySample> backward_samples) {
   GAIT_RETURN_IF_ERROR(validate(box));
+  std::shared_ptr<const MotionAsset> backward;
+  if (!backward_samples.empty()) {
+    Result<std::shared_ptr<const MotionAsset>> b =
+        create(reversed(cycle), settings, box, std::move(backward_samples));
+    if (!b.ok())
+      return Status{b.status().code(), "the backward cycle: " + b.status().message()};
+    backward = *std::move(b);
+  }
   int valid = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const QualitySample& q = samples[i];
@@ -267,6 +276,7 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
   a->box_ = box;
   a->samples_ = std::move(samples);
   a->valid_count_ = valid;
+  a->backward_ = std::move(backward);
   return prepared;
 }
 
@@ -282,6 +292,7 @@ size_t MotionAsset::memory_size() const {
   bytes += samples_.capacity() * sizeof(QualitySample) + model_.capacity() * sizeof(Transform);
   for (const auto& l : leg_chains_) bytes += l.capacity() * sizeof(int);
   bytes += (spine_.capacity() + upper_body_.capacity()) * sizeof(int);
+  if (backward_) bytes += backward_->memory_size();
   return bytes;
 }
 

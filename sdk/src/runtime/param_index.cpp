@@ -229,7 +229,8 @@ float ParamIndex::key_distance_sq(const float a[4], const float b[4]) const {
 size_t ParamIndex::memory_size() const {
   return sizeof(ParamIndex) + ids_.capacity() * sizeof(int) +
          (points_.capacity() + preference_.capacity()) * sizeof(float) + sizeof(Tree) +
-         static_cast<size_t>(tree_->index.usedMemory());
+         static_cast<size_t>(tree_->index.usedMemory()) +
+         (backward_ ? backward_->memory_size() : 0);
 }
 
 namespace {
@@ -312,6 +313,24 @@ Result<std::shared_ptr<const ParamIndex>> ParamIndex::build(
     if (met > run) {
       p->slowest_walk_ = 0.01f * static_cast<float>(i - run);
       break;
+    }
+  }
+  // The backward walk's own index, when the asset holds one with a sample
+  // that qualifies (none is not an error: the controller then walks forward
+  // only). It shares the asset's ownership.
+  if (const MotionAsset* back = p->asset_->backward()) {
+    Result<std::shared_ptr<const ParamIndex>> b =
+        build(std::shared_ptr<const MotionAsset>(p->asset_, back), options);
+    if (b.ok()) {
+      p->backward_ = *std::move(b);
+      uint64_t h = p->fingerprint_;
+      for (int k = 0; k < 8; ++k) {
+        h ^= (p->backward_->fingerprint_ >> (8 * k)) & 0xffu;
+        h *= 0x100000001b3ull;  // FNV 64 prime
+      }
+      p->fingerprint_ = h;
+    } else if (b.status().code() != StatusCode::kNotFound) {
+      return Status{b.status().code(), "the backward walk: " + b.status().message()};
     }
   }
   return std::shared_ptr<const ParamIndex>(std::move(p));

@@ -29,8 +29,12 @@ Outcome outcome_of(const Cycle& c, const DeformParams& p) {
   advance_path(c, p, 0.0f, static_cast<float>(c.frame_count), &path);
   const float seconds = cycle_seconds(c, p.cadence);
   const Vec2 v = path.position / seconds;
+  // The root's yaw off the way the walk faces: a backward cycle's body
+  // faces against the path, yaw pi (reversed()), and its outcome is
+  // measured as if it faced along it, as the controller asks for it.
   float mean_yaw = 0.0f;
-  for (int i = 0; i < c.frame_count; ++i) mean_yaw += c.root[i].yaw;
+  for (int i = 0; i < c.frame_count; ++i)
+    mean_yaw += c.backward ? wrap_angle(c.root[i].yaw - kPi) : c.root[i].yaw;
   mean_yaw /= c.frame_count;
   const float yaw = 0.5f * p.turn + mean_yaw + p.facing;
   const Vec2 forward = rotate_xz(Vec2(0.0f, 1.0f), yaw);
@@ -160,9 +164,11 @@ QualitySample evaluate_quality(const MotionAsset& a, const DeformParams& p, Qual
         const FootTimeline& t = a.timeline(side);
         const int landing = ((t.support_start - t.stance_start) % n + n) % n;
         const int next = k + static_cast<int>(std::lround(in[s].phase.frames_to_support));
-        const Vec3 lock = lock_at(next, l).position;
+        // (Backward, the toe comes down first: it is the toe that is aimed.)
+        const int aimed = c.backward && g.tip != kNoJoint ? g.tip : l.foot;
+        const Vec3 lock = transform_point(roots[next], a.model(next % n)[aimed].translation);
         const Vec3 down = transform_point(roots[next - landing],
-                                          a.model((next - landing) % n)[l.foot].translation);
+                                          a.model((next - landing) % n)[aimed].translation);
         in[s].landing_offset = Vec3(lock.x - down.x, 0.0f, lock.z - down.z);
       }
       const Transform& src_foot = model[l.foot];

@@ -20,6 +20,9 @@ struct BakeOptions {
   ParamBox box;              // grid and refinement levels
   QualitySettings settings;  // thresholds (stored in the asset)
   int threads = 0;           // 0 = every hardware thread; at most max_bake_threads()
+  // Also sample the box on the cycle played backward (reversed()), so that
+  // a controller can walk backward (MotionAsset::backward()); twice the work.
+  bool backward = true;
   // Called from the baking threads' coordinator (never concurrently) with
   // the samples done so far and the current total; optional.
   std::function<void(int done, int total)> progress;
@@ -30,6 +33,11 @@ struct BakeStats {
   int grid_samples = 0;
   int refined_samples = 0;
   int valid = 0;
+  // The backward walk's (BakeOptions::backward): the same grid, its own
+  // refinement; its discards are not in `discarded`.
+  int backward_samples = 0;
+  int backward_refined_samples = 0;
+  int backward_valid = 0;
   int discarded[kDiscardReasonCount] = {};  // index = DiscardReason (0 unused)
   double seconds = 0.0;
   int threads = 0;

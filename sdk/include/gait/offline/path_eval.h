@@ -143,9 +143,9 @@ std::string follow_report_json(const FollowMeasures& gait, const FollowMeasures*
 
 // The standard scenarios of the path-following suite:
 // straight, corner, U-turn, circles r = 1, 2, 5 m, figure-8, zigzag, speed
-// changes, strafe, strafes facing 60 degrees at 1.2 m/s and 90 at 0.6,
-// clicks that turn 90 and 180 degrees, and `random_count` random click
-// sequences from fixed seeds.
+// changes, strafe, strafes facing 60 degrees at 1.2 m/s and 90 at 0.6, a
+// walk backward at 0.6, clicks that turn 90 and 180 degrees, and
+// `random_count` random click sequences from fixed seeds.
 std::vector<PathSpec> standard_scenarios(int random_count = 20);
 
 }  // namespace gait

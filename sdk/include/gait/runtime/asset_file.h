@@ -2,13 +2,13 @@
 // Engines load baked assets at run time with load_motion_asset(); the offline
 // layer writes them (gait/offline/asset_writer.h).
 //
-// Layout of version 2. Every number is little-endian and fixed-width; floats
+// Layout of versions 2 and 3. Every number is little-endian and fixed-width; floats
 // are IEEE-754 binary32 stored by bit pattern, so a round trip is bit-exact.
 //
 //   header (kAssetHeaderSize = 28 bytes)
 //     [0]  tag            4 bytes  'G' 'A' 'I' 'T'
 //     [4]  version        u32      kAssetVersion
-//     [8]  flags          u32      0 (no flag is defined in version 2)
+//     [8]  flags          u32      0 (no flag is defined in versions 2 and 3)
 //     [12] payload size   u64      bytes after the header; the file ends there
 //     [20] content hash   u64      asset_content_hash(payload)
 //   payload
@@ -33,6 +33,13 @@
 //                planted_drift, joint_jump, min_separation f32;
 //                terms reach, continuity, clearance, timing f32 (each in
 //                [0, 1]); ik_margin, joint_speed_ratio, swing_speed_ratio f32
+//     backward   version 3 only: the backward walk's samples (the same box on
+//                the cycle played in reverse, MotionAsset::backward()), as
+//                the samples above: count B u32 (>= 1), then B records
+//
+// Version 3 is version 2 plus the backward samples; an asset without a
+// backward walk is written as version 2, byte for byte as before, and both
+// versions are read.
 //   A transform is 10 f32: translation x y z, rotation x y z w, scale x y z.
 //
 // Every float in the file must be finite. A newer writer bumps the version;
@@ -55,7 +62,9 @@
 namespace gait {
 
 inline constexpr char kAssetTag[4] = {'G', 'A', 'I', 'T'};
-inline constexpr uint32_t kAssetVersion = 2;
+inline constexpr uint32_t kAssetVersion = 3;
+// The oldest version read (older ones are refused with a request to rebake).
+inline constexpr uint32_t kOldestAssetVersion = 2;
 
 // Header layout (byte offsets from the start of the file).
 inline constexpr size_t kAssetHeaderSize = 28;

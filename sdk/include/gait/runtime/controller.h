@@ -241,7 +241,7 @@ struct ControllerLod {
 // The state blob of Controller::save_state(): little-endian, as laid out in
 // docs/c-api.md ("Saved state"). Its version changes with any change of
 // layout; a blob of another version or another asset is refused.
-inline constexpr uint32_t kControllerStateVersion = 6;
+inline constexpr uint32_t kControllerStateVersion = 7;
 
 class Controller {
  public:
@@ -326,8 +326,12 @@ class Controller {
   // where the legs cannot face that way.
   float chest_heading() const;
   float upper_body_twist() const { return twist_; }
-  const ParamIndex& index() const { return *index_; }
-  const MotionAsset& asset() const { return index_->asset(); }
+  const ParamIndex& index() const { return backward_ ? *other_.index : *index_; }
+  const MotionAsset& asset() const { return index().asset(); }
+  // Walking backward now: the cycle played in reverse (ParamIndex::backward()).
+  bool walking_backward() const { return backward_; }
+  // The asset the character walks on now: asset(), or its backward walk.
+  const MotionAsset& walking_asset() const { return *asset_; }
 
   // Where a stop should end (world x, z): while coming to a stand, the last
   // step's stride is fitted (at most 1.5 x the stride when the stop began)
@@ -421,6 +425,9 @@ class Controller {
   FootLock fk_lock_at(Side s, const PathState& path, const DeformParams& p, float u) const;
   // The same with the root transform at (path, u) already at hand.
   FootLock fk_lock_at(Side s, const Transform& root, float u) const;
+  // The toe (the foot's tip) of a foot placed at `foot`, as the cycle
+  // bends it at frame u; the ankle without a toe.
+  Vec3 toe_at(Side s, const FootLock& foot, float u) const;
   // The two source frames around frame u (wrapped) and the blend between.
   struct FrameBlend {
     int i0, i1;
@@ -431,8 +438,29 @@ class Controller {
   Transform fk_model_at(int joint, float u) const;
   static constexpr int kStackJoints = 128;  // compute_pose()'s scratch fits the stack
 
-  std::shared_ptr<const ParamIndex> index_;
+  std::shared_ptr<const ParamIndex> index_;  // of the walk it walks now
   const MotionAsset* asset_ = nullptr;
+  // What a walk derives from its index and asset (derive_walk()); the walk
+  // not walked now is kept here (other_.index null: no backward walk).
+  struct Walk {
+    std::shared_ptr<const ParamIndex> index;
+    float v0 = 0.0f;
+    float stand_frames[2] = {0.0f, 0.0f};
+    float stand_facing[2] = {0.0f, 0.0f};
+    float chord_yaw = 0.0f;
+  };
+  Walk other_;
+  bool backward_ = false;
+  void derive_walk();  // v0_, stand_frames_, stand_facing_, chord_yaw_ of asset_
+  void swap_walks();   // the walk and other_ change places
+  // Asked to move more than kBackwardEnter away from the heading the chest
+  // is to face, the character walks backward; less than kBackwardLeave, it
+  // walks forward again (between them it keeps its walk: a strafe of 90
+  // degrees is 45 from either, room for a follower's steering).
+  static constexpr float kBackwardEnter = 135.0f * kPi / 180.0f;
+  static constexpr float kBackwardLeave = 45.0f * kPi / 180.0f;
+  bool wants_backward(Vec2 velocity, float speed, float heading) const;
+  void turn_round();   // standing: to the other walk, the pose kept
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
   float stand_frames_[2] = {0.0f, 0.0f};

@@ -36,6 +36,10 @@ struct Cycle {
   std::vector<RootFrame> root;
   // N phases per foot, indexed by Side.
   std::vector<FootPhase> phases[kSideCount];
+  // The walk plays backward (reversed()): a foot's Landing puts its toe
+  // down first and its Departing lifts it from the heel, the other way
+  // round from a forward walk. Derived, never stored in an asset file.
+  bool backward = false;
 
   int joint_count() const { return skeleton.joint_count(); }
   float duration() const { return frame_count / fps; }  // seconds
@@ -50,5 +54,13 @@ struct Cycle {
   float cycle_length() const;
   Status validate() const;
 };
+
+// The cycle played backward, as a cycle of its own: its frame j is frame
+// (N - j) mod N of `forward`, and the root trajectory is traced back and
+// turned half round (yaw + pi), so that it walks along +Z with the body
+// facing -Z: the whole body at each frame is the forward one moved rigidly.
+// A foot's phases run backward too, with Landing and Departing exchanged:
+// backward, a foot touches down on its toe and leaves from its heel.
+Cycle reversed(const Cycle& forward);
 
 }  // namespace gait

@@ -35,6 +35,9 @@ struct PhaseState {
   FootPhase phase = FootPhase::kFlying;
   float progress = 0.0f;
   float frames_to_support = 0.0f;  // Landing: frames until Supporting starts
+  // The cycle plays a walk backward (Cycle::backward): Landing puts the toe
+  // down first and Departing lifts the foot from its heel.
+  bool backward = false;
 };
 PhaseState phase_state(const MotionAsset& asset, Side s, float u);
 
@@ -64,6 +67,14 @@ struct FootLock {
 // Departing at all: it rises where it was planted, the foot turning into
 // the animation's orientation, and the caller carries what is left into
 // the air (FootGoalInput::air_offset).
+// Walking backward (PhaseState::backward) the contacts are the same ones
+// played in reverse: Landing holds the toe over the lock's toe horizontally
+// while the foot rolls down about it with the animation (its rotation
+// against the lock's, replayed on the lock, blended in from FK), and
+// Departing holds the ankle over the lock horizontally while its height and
+// orientation blend from the lock's into FK, as the heel is the last to
+// leave; what is left when Flying starts is the caller's to release in the
+// air. hold_to_lift has no part in them.
 // Blends use smoothstep, so the goal is continuous in position and velocity
 // at every phase boundary (for an FK foot that is itself smooth).
 FootTarget foot_target(const PhaseState& phase, const FootTarget& fk,

@@ -81,10 +81,12 @@ struct FootTimeline {
 class MotionAsset {
  public:
   // Validates the cycle and samples and derives the per-frame model-space
-  // poses and the leg geometry.
+  // poses and the leg geometry. `backward_samples`, when given, are the
+  // samples of the same box on the cycle played backward (reversed()):
+  // the asset then holds that walk too, backward(), for walking backward.
   static Result<std::shared_ptr<const MotionAsset>> create(
       Cycle cycle, QualitySettings settings, ParamBox box,
-      std::vector<QualitySample> samples);
+      std::vector<QualitySample> samples, std::vector<QualitySample> backward_samples = {});
 
   const Cycle& cycle() const { return cycle_; }
   const QualitySettings& settings() const { return settings_; }
@@ -114,6 +116,14 @@ class MotionAsset {
   // root-space forward (+Z) seen from the chest, averaged over the frames.
   Vec3 chest_forward() const { return chest_forward_; }
   int valid_sample_count() const { return valid_count_; }
+  // The walk played backward (reversed(cycle())), with its own quality
+  // samples over the same box, owned by this asset; null when the asset was
+  // made without it (an asset file of version 2, or a bake told not to).
+  const MotionAsset* backward() const { return backward_.get(); }
+  // The backward walk's samples (empty without one).
+  std::span<const QualitySample> backward_samples() const {
+    return backward_ ? backward_->samples() : std::span<const QualitySample>();
+  }
   // Bytes the asset holds: the object and every array it owns (the
   // skeleton's names included), by capacity.
   size_t memory_size() const;
@@ -146,6 +156,7 @@ class MotionAsset {
   std::vector<int> upper_body_;
   Vec3 chest_forward_{0.0f, 0.0f, 1.0f};
   int valid_count_ = 0;
+  std::shared_ptr<const MotionAsset> backward_;
   float source_turn_[kSideCount][3] = {};
   QualityReference reference_;
 };

@@ -135,6 +135,10 @@ class ParamIndex {
   // controller state is loaded only into a controller of an index with the
   // same fingerprint.
   uint64_t fingerprint() const { return fingerprint_; }
+  // The index of the asset's backward walk (MotionAsset::backward()), built
+  // with the same options; null when the asset has none or none of its
+  // samples qualifies. It is part of this index: the fingerprint covers it.
+  const std::shared_ptr<const ParamIndex>& backward() const { return backward_; }
   // Bytes the index holds besides its asset: the object, its arrays and
   // FLANN's tree (FLANN's own count of its pool and arrays).
   size_t memory_size() const;
@@ -209,6 +213,7 @@ class ParamIndex {
   float neutral_speed_ = 0.0f;  // of the cycle (m/s)
   float slowest_walk_ = 0.0f;
   std::shared_ptr<const MotionAsset> asset_;
+  std::shared_ptr<const ParamIndex> backward_;
   ParamIndexOptions options_;
   std::vector<int> ids_;       // sample index of each tree point
   std::vector<float> points_;  // ids_.size() * 4 keys (row-major); FLANN points into it
