@@ -699,7 +699,9 @@ typedef struct gait_controller_state {
   float facing;             /* rad: the body's yaw (that of the root transform) */
   float speed;              /* m/s */
   float stopping_distance;  /* m it needs to come to a stand from now */
-  float cycle_phase;        /* frames into the cycle, [0, frame_count) */
+  float cycle_phase;        /* frames into the cycle, [0, frame_count); walking
+                             * backward, of the cycle played in reverse (frame
+                             * f of it is frame frame_count - f of the asset's) */
   gait_params params;       /* the deformation in use */
   float quality;            /* of the sample it came from, [0, 1] */
   gait_foot_state feet[2];  /* indexed by gait_side */

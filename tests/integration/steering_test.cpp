@@ -461,9 +461,19 @@ void Steering::WalksBackward() {
   FootContact part[kSideCount] = {FootContact::kNone, FootContact::kNone};
   float drift = 0.0f, turned_s = -1.0f;
   double chest_err = 0.0;
-  int chest_n = 0;
+  int chest_n = 0, wrong_part = 0, toe_pins = 0;
   const Motion m = tick_for(*c, 480, Vec2(0.0f, -kSpeed), 0.0f, [&](int t) {
     if (turned_s < 0.0f && c->walking_backward()) turned_s = static_cast<float>(t + 1) * kDt;
+    // Backward, Landing stands on the toe and Departing on the heel.
+    for (int s = 0; s < kSideCount && c->walking_backward(); ++s) {
+      const FootState& f = c->foot(static_cast<Side>(s));
+      const FootContact want = f.phase == FootPhase::kLanding     ? FootContact::kToe
+                               : f.phase == FootPhase::kDeparting ? FootContact::kHeel
+                               : f.phase == FootPhase::kSupporting ? FootContact::kFoot
+                                                                   : FootContact::kNone;
+      wrong_part += f.contact_part != want;
+      toe_pins += f.locked && f.phase == FootPhase::kLanding;
+    }
     if (t >= 360) {
       chest_err += std::abs(wrap_angle(c->chest_heading()));
       ++chest_n;
@@ -491,6 +501,8 @@ void Steering::WalksBackward() {
   EXPECT_LE(chest, 10.0f * kDeg);
   EXPECT_LE(drift, FootState::kPinTolerance);
   EXPECT_LE(m.peak_joint_speed, 1.5f * walk_peak);
+  EXPECT_EQ(wrong_part, 0);
+  EXPECT_GT(toe_pins, 0);  // the toe it lands on is pinned
   TickReport r;
   ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, -kSpeed), 0.0f, &r).ok());
   EXPECT_FALSE(r.steering.heading_clamped);
@@ -513,6 +525,37 @@ void Steering::WalksBackward() {
     ASSERT_TRUE(d->tick(kDt, Vec2(0.3f, -kSpeed), 0.0f).ok());
   }
   EXPECT_EQ(std::memcmp(c->local_pose().data(), d->local_pose().data(),
+                        c->local_pose().size_bytes()),
+            0);
+  // The state is the mode's too: a playback controller that loads it walks
+  // on backward as the saved one.
+  ControllerSettings playback;
+  playback.mode = ControllerMode::kPlaybackNoRepair;
+  std::unique_ptr<Controller> e = make(playback);
+  ASSERT_NE(e, nullptr);
+  ASSERT_TRUE(c->save_state(blob, &size).ok());
+  ASSERT_TRUE(e->load_state(blob).ok());
+  EXPECT_TRUE(e->walking_backward());
+  for (int t = 0; t < 60; ++t) {
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
+    ASSERT_TRUE(e->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
+  }
+  EXPECT_EQ(std::memcmp(c->local_pose().data(), e->local_pose().data(),
+                        c->local_pose().size_bytes()),
+            0);
+  // reset() is as created: walking forward, nothing of the backward walk
+  // kept (its index caches name samples of the other walk).
+  std::unique_ptr<Controller> fresh = make();
+  ASSERT_NE(fresh, nullptr);
+  tick_for(*c, 120, Vec2(0.0f, -kSpeed), 0.0f);
+  ASSERT_TRUE(c->walking_backward());
+  c->reset();
+  EXPECT_FALSE(c->walking_backward());
+  for (int t = 0; t < 240; ++t) {
+    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
+    ASSERT_TRUE(fresh->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
+  }
+  EXPECT_EQ(std::memcmp(c->local_pose().data(), fresh->local_pose().data(),
                         c->local_pose().size_bytes()),
             0);
   // A square walked with one fixed facing: forward, sideways, backward and

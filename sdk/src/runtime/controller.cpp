@@ -90,7 +90,7 @@ Result<std::unique_ptr<Controller>> Controller::create(std::shared_ptr<const Par
   c->derive_walk();
   // The backward walk, when the index has one: derived the same way and
   // kept aside until the character turns round to it (turn_round()).
-  if (s.mode == ControllerMode::kGait && c->index_->backward()) {
+  if (c->index_->backward()) {
     c->other_.index = c->index_->backward();
     c->swap_walks();
     c->derive_walk();
@@ -156,6 +156,10 @@ void Controller::derive_walk() {
 void Controller::swap_walks() {
   std::swap(index_, other_.index);
   asset_ = &index_->asset();
+  // The index queries' caches name samples of the walk they were made in.
+  for (ParamIndex::Context& q : queries_) q = {};
+  last_query_ = {};
+  since_query_ = 1e9f;
   std::swap(v0_, other_.v0);
   std::swap(chord_yaw_, other_.chord_yaw);
   for (int k = 0; k < 2; ++k) {
@@ -169,7 +173,6 @@ void Controller::turn_round() {
   // root where it was, each foot on the lock it stands on (a lock is the
   // foot as the cycle places it, the same in either walk).
   const Transform root = ::gait::root_transform(asset_->cycle(), params_, path_, u_);
-  const float chord_from = chord_yaw_;
   swap_walks();
   backward_ = !backward_;
   const Cycle& c = asset_->cycle();
@@ -179,7 +182,6 @@ void Controller::turn_round() {
   params_.turn = -params_.turn;
   target_.turn = -target_.turn;
   path_.heading = wrap_angle(yaw_of(root.rotation) - sample_root(c, u_).yaw - params_.facing);
-  smooth_.heading = wrap_angle(smooth_.heading + chord_from - chord_yaw_);
   for (int s = 0; s < kSideCount; ++s) {
     const bool down = locked_[s] || held_[s];
     const FootPhase ph = phase_state(*asset_, static_cast<Side>(s), u_).phase;
@@ -189,18 +191,20 @@ void Controller::turn_round() {
     locked_[s] = ph != FootPhase::kLanding && ph != FootPhase::kFlying && down;
   }
   update_phases();
-  for (ParamIndex::Context& q : queries_) q = {};
-  last_query_ = {};
-  since_query_ = 1e9f;
   pivot_ = false;
   pivot_failed_ = false;
 }
 
 bool Controller::wants_backward(Vec2 velocity, float speed, float heading) const {
-  // A character that stands, or is asked to, keeps the walk it has.
-  if (speed < std::max(settings_.stand_speed, slowest_walk())) return backward_;
   const float off = std::abs(wrap_angle(std::atan2(velocity.x, velocity.y) - heading));
-  return off > (backward_ ? kBackwardLeave : kBackwardEnter);
+  const bool want = off > (backward_ ? kBackwardLeave : kBackwardEnter);
+  // Asked for less than either walk's slowest walk, it stands and keeps
+  // the walk it has; otherwise it takes the walk the ask's direction calls
+  // for (and stands there if that walk is faster than asked: a walk it can
+  // do the other way must not keep it in the walk it has, standing).
+  const float slowest = std::min(slowest_walk(), other_.index->slowest_walk());
+  if (speed < std::max(settings_.stand_speed, slowest)) return backward_;
+  return want;
 }
 
 void Controller::reset() {
@@ -486,7 +490,8 @@ void Controller::step(float h, Vec2 velocity, float heading) {
   // Asked to go the other way from where the chest is to face, the
   // character walks backward: it stops, turns round to its backward walk
   // where it stands, and goes on (and so back again).
-  if (other_.index && wants_backward(velocity, speed, heading) != backward_) {
+  if (other_.index && settings_.mode == ControllerMode::kGait &&
+      wants_backward(velocity, speed, heading) != backward_) {
     if (state_ == LocomotionState::kStanding) {
       turn_round();
     } else {
@@ -670,8 +675,11 @@ unsigned Controller::update_phases() {
       // stays where it stands (the lock predicted at rest is where the
       // source's toe would be when the foot is flat, not where it is).
       if (ph.backward && state_ == LocomotionState::kStanding) {
-        const Vec3 shift = toe_at(static_cast<Side>(s), fk_lock_at(static_cast<Side>(s), path_, params_, u_), u_) -
-                           toe_at(static_cast<Side>(s), locks_[s], u_ + ph.frames_to_support);
+        PathState body = path_;
+        body.position += body_lag_;  // relative to the body, as the lock (set_position())
+        const Side side = static_cast<Side>(s);
+        const Vec3 shift = toe_at(side, fk_lock_at(side, body, params_, u_), u_) -
+                           toe_at(side, locks_[s], u_ + ph.frames_to_support);
         locks_[s].position += Vec3(shift.x, 0.0f, shift.z);
       }
       held_[s] = true;
@@ -874,6 +882,27 @@ void Controller::report_foot(int s, const PhaseState& ph, const Vec3& tip_local,
   const FootLock& lock = locks_[s];
   const bool toe_was_pinned = fs.locked && fs.contact_part == FootContact::kToe;
   fs.locked = false;
+  if (ph.backward && ph.phase == FootPhase::kLanding) {
+    // Backward the toe comes down first and holds (foot_target()) while
+    // the weight comes onto the foot.
+    fs.contact_part = FootContact::kToe;
+    fs.contact = smoothstep01(ph.progress);
+    const Vec3 toe =
+        tip != kNoJoint ? transform_point(root_, model_[tip].translation) : fs.ankle_position;
+    const Vec3 planted = lock.position + lock.rotation * tip_local;
+    fs.locked = may_pin && horizontal_distance(toe, planted) <= FootState::kPinTolerance &&
+                toe.y - planted.y <= FootState::kToeOnGround;
+    if (!(fs.locked && toe_was_pinned)) fs.lock_position = on_ground(fs.locked ? planted : toe);
+    return;
+  }
+  if (ph.backward && ph.phase == FootPhase::kDeparting) {
+    // ... and the heel leaves last: the ankle held over the lock while the
+    // weight leaves the foot.
+    fs.contact_part = FootContact::kHeel;
+    fs.contact = 1.0f - smoothstep01(ph.progress);
+    fs.lock_position = on_ground(fs.ankle_position);
+    return;
+  }
   switch (ph.phase) {
     case FootPhase::kFlying:
       // In the air; the contact point stays where the toe left the ground.
@@ -1093,7 +1122,9 @@ void Controller::pose_body(float dt) {
   write.scratch = scratch;
   if (!write.run().ok()) return;  // the spans and layout are the sampler's: cannot fail
   for (int s = 0; s < kSideCount; ++s) {
-    report_foot(s, in[s].phase, in[s].tip_local, locked_[s]);
+    // (Backward, a Landing foot stands on its toe, held where it plants.)
+    report_foot(s, in[s].phase, in[s].tip_local,
+                locked_[s] || (in[s].phase.backward && held_[s]));
     feet_[s].ik_residual = rep.leg[s].residual;
     // The repair this foot has now, carried into the air when it lifts:
     // horizontal (its height and orientation are the animation's by then,

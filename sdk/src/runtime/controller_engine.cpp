@@ -220,14 +220,16 @@ void Controller::after_step(float h, const PathState& before, float u_before, fl
     if (!down) {
       // The posed toe as the tick began: held where it was planted through
       // Departing, it leaves the ground there (the repair it carries then
-      // decays in the air).
+      // decays in the air). Backward the heel leaves last: the ankle.
       const LegGeometry& g = asset_->leg(side);
-      const int toe = g.tip != kNoJoint ? g.tip : c.legs.leg(side).foot;
+      const int toe = g.tip != kNoJoint && !c.backward ? g.tip : c.legs.leg(side).foot;
       e.position = on_ground(transform_point(root_, model_[toe].translation));
     } else if (settings_.mode == ControllerMode::kGait) {
-      // The goal the Landing foot settles to (compute_pose()).
+      // The goal the Landing foot settles to (compute_pose()); backward, the
+      // toe it comes down on.
       const float ahead = circular_span(u, static_cast<float>(t.support_start), n);
-      e.position = on_ground(landing_lock(side, p, u, ahead).position);
+      const FootLock lock = landing_lock(side, p, u, ahead);
+      e.position = on_ground(c.backward ? toe_at(side, lock, u + ahead) : lock.position);
     } else {
       e.position = on_ground(fk_lock_at(side, p, params_, u).position);
     }

@@ -263,8 +263,9 @@ void Controller::visit_state(Visitor& v) {
   // is bounded by the larger of their sample counts).
   v(backward_);
   const float n = static_cast<float>(asset_->cycle().frame_count);
-  const int samples = static_cast<int>(std::max(
-      asset_->samples().size(), other_.index ? other_.index->asset().samples().size() : 0));
+  // (While a state is read, its samples are of the walk it says it walks:
+  // load_state() sets state_walk_.)
+  const int samples = static_cast<int>((state_walk_ ? *state_walk_ : *asset_).samples().size());
   auto frame = [n](float u) { return u >= 0.0f && u < n; };
   auto sample_or_none = [samples](int s) { return s >= -1 && s < samples; };
   // Settings and level of detail.
@@ -395,6 +396,17 @@ Status Controller::load_state(std::span<const uint8_t> blob) {
   if (fnv1a(blob.data() + kHeaderBytes, payload) != get<uint64_t>(blob.data() + 32))
     return corrupt("the payload's checksum does not match (damaged in transit?)");
   const uint8_t* begin = blob.data() + kHeaderBytes;
+  // The walk the state walks, its first member: its samples bound the
+  // query caches' (the walks' sample counts differ).
+  if (payload < 1 || begin[0] > 1) return corrupt("the walk's direction is not 0 or 1");
+  const bool back = begin[0] != 0;
+  if (back && !backward_ && !other_.index)
+    return corrupt("the state walks backward; this controller has no backward walk");
+  struct WalkScope {
+    const MotionAsset*& at;
+    ~WalkScope() { at = nullptr; }
+  } scope{state_walk_};
+  state_walk_ = back == backward_ ? asset_ : &other_.index->asset();
   for (bool assign : {false, true}) {
     Reader r{begin, begin, begin + payload, assign, joint_count(), {}};
     Pass<Reader> p{r};
@@ -407,8 +419,8 @@ Status Controller::load_state(std::span<const uint8_t> blob) {
       ControllerSettings s = settings_;
       ControllerLod l = lod_;
       Reader rs{begin, begin, begin + payload, true, joint_count(), {}};
-      bool back = false;  // the first member (visit_state())
-      rs(back);
+      bool walk = false;  // the first member (visit_state()), read above
+      rs(walk);
       fields(rs, s);
       fields(rs, l);
       const Status ok = validate(s);
@@ -416,8 +428,6 @@ Status Controller::load_state(std::span<const uint8_t> blob) {
       if (!(l.tick_interval >= 0.0f && l.tick_interval <= 1.0f))
         return corrupt("the level of detail's tick_interval is out of range");
       // The walk it saved, before the members that belong to it are read.
-      if (back && !backward_ && !other_.index)
-        return corrupt("the state walks backward; this controller has no backward walk");
       if (back != backward_) {
         swap_walks();
         backward_ = back;

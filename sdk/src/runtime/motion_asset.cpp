@@ -241,14 +241,6 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
     Cycle cycle, QualitySettings settings, ParamBox box, std::vector<QualitySample> samples,
     std::vector<QualitySample> backward_samples) {
   GAIT_RETURN_IF_ERROR(validate(box));
-  std::shared_ptr<const MotionAsset> backward;
-  if (!backward_samples.empty()) {
-    Result<std::shared_ptr<const MotionAsset>> b =
-        create(reversed(cycle), settings, box, std::move(backward_samples));
-    if (!b.ok())
-      return Status{b.status().code(), "the backward cycle: " + b.status().message()};
-    backward = *std::move(b);
-  }
   int valid = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const QualitySample& q = samples[i];
@@ -271,6 +263,15 @@ Result<std::shared_ptr<const MotionAsset>> MotionAsset::create(
   Result<std::shared_ptr<const MotionAsset>> prepared =
       prepare(std::move(cycle), settings);
   if (!prepared.ok()) return prepared.status();
+  // The backward walk, once the forward one is known good.
+  std::shared_ptr<const MotionAsset> backward;
+  if (!backward_samples.empty()) {
+    Result<std::shared_ptr<const MotionAsset>> b =
+        create(reversed((*prepared)->cycle()), settings, box, std::move(backward_samples));
+    if (!b.ok())
+      return Status{b.status().code(), "the backward walk: " + b.status().message()};
+    backward = *std::move(b);
+  }
   // prepare() made a fresh object that nobody else holds yet.
   auto* a = const_cast<MotionAsset*>(prepared->get());
   a->box_ = box;

@@ -101,6 +101,9 @@ Status validate(const ControllerSettings& settings);
 enum class LocomotionState { kWalking, kStopping, kStanding };
 
 // Which part of a foot touches the ground (FootState::contact_part).
+// Walking backward (Controller::walking_backward()) the contacts are played
+// in reverse: Landing is kToe (the toe comes down first and holds) and
+// Departing kHeel (the heel leaves last).
 enum class FootContact : uint8_t {
   kNone = 0,  // Flying: in the air
   kHeel = 1,  // Landing: the heel has struck and the foot settles onto its lock
@@ -203,8 +206,8 @@ struct RootDelta {
 
 // A foot touching down or leaving the ground during a tick.
 enum class FootEventType : uint8_t {
-  kPlant = 0,  // the heel strikes (Landing starts)
-  kLift = 1,   // the toe leaves the ground (Flying starts)
+  kPlant = 0,  // the heel strikes (Landing starts; backward, the toe)
+  kLift = 1,   // the toe leaves the ground (Flying starts; backward, the heel)
 };
 const char* foot_event_name(FootEventType t);  // "plant", "lift"
 
@@ -308,7 +311,9 @@ class Controller {
   const DeformParams& params() const { return params_; }
   float quality() const { return quality_; }
   LocomotionState state() const { return state_; }
-  float cycle_frame() const { return u_; }  // where in the cycle (frames, [0, N))
+  // Where in the cycle (frames, [0, N)): of walking_asset()'s cycle, so walking
+  // backward frame f is frame N - f of asset()'s.
+  float cycle_frame() const { return u_; }
   Vec2 position() const { return path_.position; }
   float path_heading() const { return path_.heading; }
   // Current ground speed (m/s) and an estimate of the distance (m) it needs
@@ -460,6 +465,7 @@ class Controller {
   static constexpr float kBackwardEnter = 135.0f * kPi / 180.0f;
   static constexpr float kBackwardLeave = 45.0f * kPi / 180.0f;
   bool wants_backward(Vec2 velocity, float speed, float heading) const;
+  const MotionAsset* state_walk_ = nullptr;  // load_state(): the walk the state walks
   void turn_round();   // standing: to the other walk, the pose kept
   ControllerSettings settings_;
   float v0_ = 0.0f;  // neutral speed of the cycle (m/s)
