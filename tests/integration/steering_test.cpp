@@ -313,6 +313,35 @@ Motion tick_for(Controller& c, int ticks, Vec2 v, float heading,
   return m;
 }
 
+// How far a foot reported locked moves while it stays pinned by the same
+// part (the whole foot, then its toe) since the pin began.
+struct PinWatch {
+  Vec3 pinned[kSideCount];
+  bool was_locked[kSideCount] = {false, false};
+  FootContact part[kSideCount] = {FootContact::kNone, FootContact::kNone};
+  float drift = 0.0f;
+  void add(const Controller& c) {
+    for (int s = 0; s < kSideCount; ++s) {
+      const FootState& f = c.foot(static_cast<Side>(s));
+      const bool same = f.locked && was_locked[s] && f.contact_part == part[s];
+      if (same) drift = std::max(drift, glm::length(f.lock_position - pinned[s]));
+      else if (f.locked) pinned[s] = f.lock_position;
+      was_locked[s] = f.locked;
+      part[s] = f.contact_part;
+    }
+  }
+};
+
+// Ticks both controllers with one command; they pose the same, bit for bit.
+void expect_same_walk(Controller& a, Controller& b, int ticks, Vec2 v, float heading) {
+  for (int t = 0; t < ticks; ++t) {
+    ASSERT_TRUE(a.tick(kDt, v, heading).ok());
+    ASSERT_TRUE(b.tick(kDt, v, heading).ok());
+  }
+  EXPECT_EQ(std::memcmp(a.local_pose().data(), b.local_pose().data(), a.local_pose().size_bytes()),
+            0);
+}
+
 void Steering::TurnsInPlace() {
   // Asked to face elsewhere while standing, the character steps round and
   // stands again facing the heading: within 5 degrees of a 90-degree change
@@ -337,10 +366,7 @@ void Steering::TurnsInPlace() {
     ASSERT_NE(c, nullptr);
     const float goal = wrap_angle(c->chest_heading() + to_deg * kDeg);
     float settle_s = -1.0f;
-    Vec3 pinned[kSideCount];
-    bool was_locked[kSideCount] = {false, false};
-    FootContact part[kSideCount] = {FootContact::kNone, FootContact::kNone};
-    float drift = 0.0f;
+    PinWatch pins;
     // On its way round, the report says it walks the way it turns and that
     // nothing is clamped.
     TickReport first;
@@ -353,17 +379,9 @@ void Steering::TurnsInPlace() {
       ++t;  // after the first tick
       if (std::abs(wrap_angle(c->chest_heading() - goal)) >= 5.0f * kDeg) settle_s = -1.0f;
       else if (settle_s < 0.0f) settle_s = static_cast<float>(t + 1) * kDt;
-      for (int s = 0; s < kSideCount; ++s) {
-        const FootState& f = c->foot(static_cast<Side>(s));
-        // Pinned by the same part (the whole foot, then its toe) since the
-        // pin began.
-        const bool same = f.locked && was_locked[s] && f.contact_part == part[s];
-        if (same) drift = std::max(drift, glm::length(f.lock_position - pinned[s]));
-        else if (f.locked) pinned[s] = f.lock_position;
-        was_locked[s] = f.locked;
-        part[s] = f.contact_part;
-      }
+      pins.add(*c);
     });
+    const float drift = pins.drift;
     std::printf("[ measure ] %s: in place to %.0f deg: within 5 deg in %.2f s, moved %.2f m, "
                 "fastest joint %.2f x the walk's (a reversal's %.2f x), a locked foot moved "
                 "%.3f mm\n",
@@ -456,10 +474,8 @@ void Steering::WalksBackward() {
   tick_for(*c, 120, Vec2(0.0f, kSpeed), 0.0f);  // under way north
   EXPECT_FALSE(c->walking_backward());
   const float north = c->position().y;
-  Vec3 pinned[kSideCount];
-  bool was_locked[kSideCount] = {false, false};
-  FootContact part[kSideCount] = {FootContact::kNone, FootContact::kNone};
-  float drift = 0.0f, turned_s = -1.0f;
+  PinWatch pins;
+  float turned_s = -1.0f;
   double chest_err = 0.0;
   int chest_n = 0, wrong_part = 0, toe_pins = 0;
   const Motion m = tick_for(*c, 480, Vec2(0.0f, -kSpeed), 0.0f, [&](int t) {
@@ -478,15 +494,9 @@ void Steering::WalksBackward() {
       chest_err += std::abs(wrap_angle(c->chest_heading()));
       ++chest_n;
     }
-    for (int s = 0; s < kSideCount; ++s) {
-      const FootState& f = c->foot(static_cast<Side>(s));
-      const bool same = f.locked && was_locked[s] && f.contact_part == part[s];
-      if (same) drift = std::max(drift, glm::length(f.lock_position - pinned[s]));
-      else if (f.locked) pinned[s] = f.lock_position;
-      was_locked[s] = f.locked;
-      part[s] = f.contact_part;
-    }
+    pins.add(*c);
   });
+  const float drift = pins.drift;
   const float chest = static_cast<float>(chest_err / chest_n);
   std::printf("[ measure ] %s: backward at %.1f m/s: turned round after %.2f s, speed %.2f m/s, "
               "chest off by %.1f deg, fastest joint %.2f x the forward walk's, a locked foot "
@@ -520,13 +530,7 @@ void Steering::WalksBackward() {
   ASSERT_NE(d, nullptr);
   ASSERT_TRUE(d->load_state(blob).ok());
   EXPECT_TRUE(d->walking_backward());
-  for (int t = 0; t < 60; ++t) {
-    ASSERT_TRUE(c->tick(kDt, Vec2(0.3f, -kSpeed), 0.0f).ok());
-    ASSERT_TRUE(d->tick(kDt, Vec2(0.3f, -kSpeed), 0.0f).ok());
-  }
-  EXPECT_EQ(std::memcmp(c->local_pose().data(), d->local_pose().data(),
-                        c->local_pose().size_bytes()),
-            0);
+  expect_same_walk(*c, *d, 60, Vec2(0.3f, -kSpeed), 0.0f);
   // The state is the mode's too: a playback controller that loads it walks
   // on backward as the saved one.
   ControllerSettings playback;
@@ -536,13 +540,7 @@ void Steering::WalksBackward() {
   ASSERT_TRUE(c->save_state(blob, &size).ok());
   ASSERT_TRUE(e->load_state(blob).ok());
   EXPECT_TRUE(e->walking_backward());
-  for (int t = 0; t < 60; ++t) {
-    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
-    ASSERT_TRUE(e->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
-  }
-  EXPECT_EQ(std::memcmp(c->local_pose().data(), e->local_pose().data(),
-                        c->local_pose().size_bytes()),
-            0);
+  expect_same_walk(*c, *e, 60, Vec2(0.0f, kSpeed), 0.0f);
   // reset() is as created: walking forward, nothing of the backward walk
   // kept (its index caches name samples of the other walk).
   std::unique_ptr<Controller> fresh = make();
@@ -551,13 +549,7 @@ void Steering::WalksBackward() {
   ASSERT_TRUE(c->walking_backward());
   c->reset();
   EXPECT_FALSE(c->walking_backward());
-  for (int t = 0; t < 240; ++t) {
-    ASSERT_TRUE(c->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
-    ASSERT_TRUE(fresh->tick(kDt, Vec2(0.0f, kSpeed), 0.0f).ok());
-  }
-  EXPECT_EQ(std::memcmp(c->local_pose().data(), fresh->local_pose().data(),
-                        c->local_pose().size_bytes()),
-            0);
+  expect_same_walk(*c, *fresh, 240, Vec2(0.0f, kSpeed), 0.0f);
   // A square walked with one fixed facing: forward, sideways, backward and
   // sideways, turning round to the backward walk at the second corner and
   // staying in it (a strafe is within the hysteresis). It arrives; the
